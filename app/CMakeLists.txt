@@ -1,0 +1,5 @@
+# The command-line program: parses options and calls the libraries; only main catches.
+add_executable(humsynth main.cc self_check.cc)
+target_link_libraries(humsynth PRIVATE humsynth::sim CLI11::CLI11)
+target_compile_definitions(humsynth PRIVATE HUMSYNTH_VERSION="${PROJECT_VERSION}")
+humsynth_set_warnings(humsynth)

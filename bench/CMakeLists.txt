@@ -1,0 +1,10 @@
+# Google Benchmark programs. Each prints throughput and, at the end, ratios against a baseline
+# measured in the same process (this machine is shared and noisy).
+function(humsynth_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+  humsynth_set_warnings(${name})
+endfunction()
+
+humsynth_add_benchmark(kinematics_bench SOURCES kinematics_bench.cc LIBS humsynth::synth)

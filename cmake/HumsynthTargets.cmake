@@ -1,0 +1,38 @@
+# Helpers shared by every humsynth target: warnings on our own code only, and one way to add a test.
+
+# Warnings go on our targets, never globally, so third-party headers stay quiet.
+function(humsynth_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(HUMSYNTH_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# humsynth_add_library(<module> SOURCES ... PUBLIC_LIBS ... PRIVATE_LIBS ...)
+# Creates humsynth_<module> with the alias humsynth::<module>; public headers live in
+# <module>/include/humsynth/<module>/.
+function(humsynth_add_library module)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  set(target humsynth_${module})
+  add_library(${target} ${ARG_SOURCES})
+  add_library(humsynth::${module} ALIAS ${target})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:include>)
+  target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+  humsynth_set_warnings(${target})
+endfunction()
+
+# humsynth_add_test(<name> SOURCES ... LIBS ...)
+# Links gmock_main and registers every TEST with CTest; the test's working directory is the build
+# folder of the test so nothing lands in the source tree.
+function(humsynth_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock_main)
+  humsynth_set_warnings(${name})
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "HUMSYNTH_SHARED_DIR=${HUMSYNTH_SHARED_DIR}")
+endfunction()

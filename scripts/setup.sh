@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# One command from a fresh Debian 12 machine to a working humsynth: installs the missing Debian
+# packages (apt-get update first), configures and builds with a CMake preset, then runs a job:
+#
+#   bash scripts/setup.sh demo    the main job: humsynth --version and humsynth self-check
+#   bash scripts/setup.sh test    the whole test suite (ctest)
+#   bash scripts/setup.sh build   install and build only
+#
+# Idempotent: a second run installs nothing and rebuilds only what changed. Works as root or
+# through sudo. HUMSYNTH_PRESET=asan selects the sanitizer build; CI=true turns warnings into
+# errors.
+set -euo pipefail
+
+job="${1:-demo}"
+case "$job" in
+  demo|test|build) ;;
+  *) echo "usage: bash scripts/setup.sh [demo|test|build]" >&2; exit 2 ;;
+esac
+cd "$(dirname "$0")/.."
+preset="${HUMSYNTH_PRESET:-release}"
+
+# Everything comes from Debian 12's own archive.
+packages=(
+  cmake ninja-build g++ pkg-config
+  libeigen3-dev libceres-dev libmujoco-dev libtinyxml2-dev
+  libqhull-dev libgl-dev          # MuJoCo's CMake config refers to both
+  nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  if [ "$(id -u)" -eq 0 ]; then
+    as_root=()
+  elif command -v sudo >/dev/null 2>&1; then
+    as_root=(sudo)
+  else
+    echo "setup: need root (or sudo) to install: ${missing[*]}" >&2
+    exit 1
+  fi
+  "${as_root[@]}" apt-get update -q
+  DEBIAN_FRONTEND=noninteractive "${as_root[@]}" apt-get install -y -q --no-install-recommends \
+    "${missing[@]}"
+fi
+
+werror=OFF
+[ "${CI:-}" = "true" ] && werror=ON
+cmake --preset "$preset" -DHUMSYNTH_WERROR="$werror" >/dev/null
+cmake --build --preset "$preset" --parallel "$(nproc)"
+
+humsynth="build/$preset/app/humsynth"
+case "$job" in
+  demo)
+    "$humsynth" --version
+    "$humsynth" self-check
+    ;;
+  test)
+    ctest --preset "$preset" --parallel "$(nproc)"
+    ;;
+  build)
+    echo "setup: built $humsynth"
+    ;;
+esac

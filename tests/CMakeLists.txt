@@ -1,0 +1,29 @@
+# Tests mirror the modules. Each links only what its module may see.
+add_library(humsynth_test_support INTERFACE)
+target_include_directories(humsynth_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(humsynth_test_support INTERFACE humsynth::synth GTest::gtest)
+
+humsynth_add_test(synth_test
+  SOURCES
+    synth/autodiff_test.cc
+    synth/dual_quaternion_test.cc
+    synth/error_metric_test.cc
+    synth/joint_models_test.cc
+  LIBS humsynth::synth humsynth_test_support Ceres::ceres)
+
+humsynth_add_test(mjcf_export_test
+  SOURCES mjcf_export/chain_mjcf_test.cc
+  LIBS humsynth::mjcf_export humsynth_test_support tinyxml2::tinyxml2)
+
+humsynth_add_test(sim_test
+  SOURCES
+    sim/chain_kinematics_test.cc
+    sim/mujoco_model_test.cc
+  LIBS humsynth::sim humsynth_test_support)
+
+humsynth_add_test(app_test
+  SOURCES app/cli_test.cc
+  LIBS GTest::gtest)
+target_compile_definitions(app_test PRIVATE
+  HUMSYNTH_BINARY="$<TARGET_FILE:humsynth>" HUMSYNTH_VERSION="${PROJECT_VERSION}")
+add_dependencies(app_test humsynth)
