@@ -2,13 +2,18 @@
 add_library(humsynth_test_support INTERFACE)
 target_include_directories(humsynth_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(humsynth_test_support INTERFACE humsynth::synth GTest::gtest)
+target_compile_definitions(humsynth_test_support INTERFACE
+  HUMSYNTH_DEFAULT_SHARED_DIR="${HUMSYNTH_SHARED_DIR}")
 
 humsynth_add_test(synth_test
   SOURCES
     synth/autodiff_test.cc
+    synth/bvh_test.cc
+    synth/c3d_test.cc
     synth/dual_quaternion_test.cc
     synth/error_metric_test.cc
     synth/joint_models_test.cc
+    synth/trc_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres)
 
 humsynth_add_test(mjcf_export_test

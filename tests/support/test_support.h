@@ -7,11 +7,30 @@
 #include <humsynth/synth/dual_quaternion.h>
 
 #include <Eigen/Geometry>
+#include <cstdlib>
+#include <filesystem>
 #include <random>
 #include <sstream>
 #include <vector>
 
 namespace humsynth::testing {
+
+/// The shared folder of real captures (../shared beside the repository, or $HUMSYNTH_SHARED_DIR
+/// as CTest sets it), or an empty path when it is absent: a user's fresh clone has none.
+inline std::filesystem::path SharedDir() {
+  const char* env = std::getenv("HUMSYNTH_SHARED_DIR");
+  std::filesystem::path dir = env && *env ? env : HUMSYNTH_DEFAULT_SHARED_DIR;
+  return std::filesystem::is_directory(dir / "mocap") ? dir : std::filesystem::path();
+}
+
+/// Skips the current test, saying why, when the shared captures are absent.
+#define HUMSYNTH_REQUIRE_SHARED_MOCAP()                                                        \
+  do {                                                                                         \
+    if (::humsynth::testing::SharedDir().empty()) {                                            \
+      GTEST_SKIP() << "../shared/mocap is not beside this clone (set HUMSYNTH_SHARED_DIR to a " \
+                      "folder holding mocap/); this test reads real captures and is skipped";  \
+    }                                                                                          \
+  } while (false)
 
 /// Every random sample in the suite comes from this seed, so a failure reproduces exactly.
 inline constexpr std::uint64_t kSeed = 20261213;
