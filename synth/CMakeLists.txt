@@ -12,6 +12,13 @@ humsynth_add_library(synth
     src/example_chains.cc
     src/joint_models.cc
     src/marker_capture.cc
+    src/marker_capture_reader.cc
+    src/marker_set.cc
+    src/performer.cc
+    src/performer_files.cc
+    src/segment_fit.cc
+    src/skeleton.cc
+    src/trajectory.cc
     src/segment_frames.cc
     src/trc.cc
   PUBLIC_LIBS Eigen3::Eigen

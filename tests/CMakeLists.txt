@@ -13,6 +13,8 @@ humsynth_add_test(synth_test
     synth/dual_quaternion_test.cc
     synth/error_metric_test.cc
     synth/joint_models_test.cc
+    synth/performer_test.cc
+    synth/segment_fit_test.cc
     synth/trc_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres)
 

@@ -1,5 +1,6 @@
 #include <humsynth/synth/atomic_file.h>
 #include <humsynth/synth/input_error.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -7,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace humsynth::synth {
 

@@ -4,11 +4,21 @@ namespace humsynth::synth {
 
 const std::vector<SegmentDef>& Segments() {
   static const std::vector<SegmentDef> segments = {
-      {"pelvis", ""},           {"thorax", "pelvis"},     {"head", "thorax"},
-      {"upper_arm_l", "thorax"}, {"forearm_l", "upper_arm_l"}, {"hand_l", "forearm_l"},
-      {"upper_arm_r", "thorax"}, {"forearm_r", "upper_arm_r"}, {"hand_r", "forearm_r"},
-      {"thigh_l", "pelvis"},    {"shank_l", "thigh_l"},   {"foot_l", "shank_l"},
-      {"thigh_r", "pelvis"},    {"shank_r", "thigh_r"},   {"foot_r", "shank_r"},
+      {"pelvis", ""},
+      {"thorax", "pelvis"},
+      {"head", "thorax"},
+      {"upper_arm_l", "thorax"},
+      {"forearm_l", "upper_arm_l"},
+      {"hand_l", "forearm_l"},
+      {"upper_arm_r", "thorax"},
+      {"forearm_r", "upper_arm_r"},
+      {"hand_r", "forearm_r"},
+      {"thigh_l", "pelvis"},
+      {"shank_l", "thigh_l"},
+      {"foot_l", "shank_l"},
+      {"thigh_r", "pelvis"},
+      {"shank_r", "thigh_r"},
+      {"foot_r", "shank_r"},
   };
   return segments;
 }

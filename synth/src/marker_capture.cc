@@ -1,11 +1,4 @@
-#include <humsynth/synth/c3d.h>
-#include <humsynth/synth/input_error.h>
 #include <humsynth/synth/marker_capture.h>
-#include <humsynth/synth/trc.h>
-
-#include <algorithm>
-#include <cctype>
-#include <filesystem>
 
 namespace humsynth::synth {
 
@@ -21,16 +14,6 @@ int MarkerCapture::markerIndex(std::string_view label) const {
     }
   }
   return -1;
-}
-
-MarkerCapture ReadMarkerCapture(const std::string& path) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension == ".c3d") return ReadC3d(path);
-  if (extension == ".trc") return ReadTrc(path);
-  throw InputError(path + ": unknown capture format '" + extension +
-                   "' (humsynth reads .c3d and .trc markers, and .bvh joints)");
 }
 
 }  // namespace humsynth::synth

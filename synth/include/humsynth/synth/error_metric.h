@@ -19,9 +19,10 @@ double PaperError(const DualQuaterniond& solution, const DualQuaterniond& data);
 /// Rotation error in radians, in [0, π]: the angle of r_solution* · r_data.
 double RotationError(const DualQuaterniond& solution, const DualQuaterniond& data);
 
-/// Position error in metres of the body point that sits at `point` (world frame, reference
-/// configuration): ‖Q̃(point) − P(point)‖. Pass a segment's reference-frame origin to measure
-/// where that segment is, independent of the world origin.
+/// Position error in metres of the body point `point`: ‖Q̃(point) − P(point)‖, with `point` in the
+/// coordinates the displacements act on. For relative displacements D0i (world at the reference)
+/// pass the segment's origin at the reference; for absolute poses world ← segment the default 0
+/// is the segment origin. Either way the answer does not depend on where the world origin is.
 double PositionError(const DualQuaterniond& solution, const DualQuaterniond& data,
                      const Eigen::Vector3d& point = Eigen::Vector3d::Zero());
 

@@ -4,7 +4,6 @@
 /// (C3D, TRC) and the input of segment framing.
 
 #include <Eigen/Core>
-
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,9 +20,11 @@ struct MarkerCapture {
   std::string path;    ///< the file read, for messages
   std::string format;  ///< "C3D" or "TRC"
   double rate_hz = 0.0;
-  int first_frame = 1;  ///< the number the file gives its first frame (C3D header word 4, TRC Frame#)
-  std::string units;    ///< the length unit the file declared ("mm", "cm", "m")
-  char up_axis = 'z';   ///< the file's usual up axis: 'z' for C3D, 'y' for TRC unless it says otherwise
+  int first_frame =
+      1;              ///< the number the file gives its first frame (C3D header word 4, TRC Frame#)
+  std::string units;  ///< the length unit the file declared ("mm", "cm", "m")
+  char up_axis =
+      'z';  ///< the file's usual up axis: 'z' for C3D, 'y' for TRC unless it says otherwise
   /// One per stored point, as in the file with NUL padding and surrounding spaces removed (a
   /// `Subject:` prefix is kept; MarkerLabel() strips it). Duplicates are kept.
   std::vector<std::string> labels;

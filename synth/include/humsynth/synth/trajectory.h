@@ -1,0 +1,32 @@
+#pragma once
+
+/// Joint trajectories (`trajectory.csv` in DESIGN.md): the root pose and every hinge angle per
+/// capture frame.
+
+#include <humsynth/synth/dual_quaternion.h>
+
+#include <string>
+#include <vector>
+
+namespace humsynth::synth {
+
+struct Trajectory {
+  std::vector<std::string> hinges;  ///< MJCF order
+  std::vector<double> time_s;
+  std::vector<DualQuaterniond> root;  ///< world ← pelvis frame per frame
+  /// Frame-major: angles[frame * hinges.size() + hinge], radians from the reference; NaN where
+  /// unknown.
+  std::vector<double> angles;
+
+  int frameCount() const { return static_cast<int>(time_s.size()); }
+  double angle(int frame, int hinge) const { return angles[frame * hinges.size() + hinge]; }
+};
+
+/// trajectory.csv text: header
+/// `time,root_x,root_y,root_z,root_qw,root_qx,root_qy,root_qz,<hinges>`, 17 significant digits, NaN
+/// written as an empty cell.
+std::string TrajectoryToCsv(const Trajectory& trajectory);
+/// TrajectoryToCsv written atomically.
+void WriteTrajectory(const std::string& path, const Trajectory& trajectory);
+
+}  // namespace humsynth::synth

@@ -1,0 +1,177 @@
+#include <humsynth/synth/atomic_file.h>
+#include <humsynth/synth/body_model.h>
+#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/marker_set.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+
+namespace humsynth::synth {
+namespace {
+
+// Both built-ins share the upper body and most of the legs; they differ at the pelvis, shank
+// and foot. Knee and elbow markers sit near the joint's flexion axis, so they move with both
+// neighbouring segments and serve both. Wrist bar markers serve forearm and hand likewise.
+MarkerSet WithSides(std::string name,
+                    std::vector<std::pair<std::string, std::vector<std::string>>> central,
+                    std::vector<std::pair<std::string, std::vector<std::string>>> sided) {
+  MarkerSet set{std::move(name), {}};
+  for (const auto& segment : Segments()) {
+    for (const auto& [seg, labels] : central) {
+      if (seg == segment.name) set.segments.emplace_back(seg, labels);
+    }
+    for (const auto& [seg, labels] : sided) {
+      for (const char side : {'l', 'r'}) {
+        if (seg + "_" + side != segment.name) continue;
+        std::vector<std::string> named;
+        for (const std::string& label : labels) {
+          named.push_back(std::string(1, side == 'l' ? 'L' : 'R') + label);
+        }
+        set.segments.emplace_back(segment.name, named);
+      }
+    }
+  }
+  return set;
+}
+
+}  // namespace
+
+const std::vector<std::string>* MarkerSet::find(const std::string& segment) const {
+  for (const auto& [name, labels] : segments) {
+    if (name == segment) return &labels;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> MarkerSet::allLabels() const {
+  std::vector<std::string> all;
+  for (const auto& [name, labels] : segments) {
+    for (const std::string& label : labels) {
+      if (std::find(all.begin(), all.end(), label) == all.end()) all.push_back(label);
+    }
+  }
+  return all;
+}
+
+MarkerSet PluginGaitMarkerSet() {
+  return WithSides("plug-in-gait",
+                   {{"pelvis", {"LASI", "RASI", "LPSI", "RPSI", "SACR"}},
+                    {"thorax", {"C7", "T10", "CLAV", "STRN", "RBAK"}},
+                    {"head", {"LFHD", "RFHD", "LBHD", "RBHD"}}},
+                   {{"upper_arm", {"SHO", "UPA", "ELB"}},
+                    {"forearm", {"ELB", "FRM", "WRA", "WRB"}},
+                    {"hand", {"WRA", "WRB", "FIN"}},
+                    {"thigh", {"THI", "KNE"}},
+                    {"shank", {"KNE", "TIB", "ANK"}},
+                    {"foot", {"ANK", "HEE", "TOE"}}});
+}
+
+MarkerSet CmuMarkerSet() {
+  return WithSides("cmu",
+                   {{"pelvis", {"LFWT", "RFWT", "LBWT", "RBWT"}},
+                    {"thorax", {"C7", "T10", "CLAV", "STRN", "RBAK"}},
+                    {"head", {"LFHD", "RFHD", "LBHD", "RBHD"}}},
+                   {{"upper_arm", {"SHO", "UPA", "ELB"}},
+                    {"forearm", {"ELB", "FRM", "WRA", "WRB"}},
+                    {"hand", {"WRA", "WRB", "FIN"}},
+                    {"thigh", {"THI", "KNE"}},
+                    {"shank", {"KNE", "SHN", "ANK"}},
+                    {"foot", {"ANK", "HEE", "TOE", "MT5"}}});
+}
+
+std::vector<MarkerSet> BuiltinMarkerSets() { return {PluginGaitMarkerSet(), CmuMarkerSet()}; }
+
+MarkerSet ParseMarkerSet(const std::string& text, const std::string& path) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path + ": byte " + std::to_string(e.byte) + ": not valid JSON (" + e.what() +
+                     ")");
+  }
+  auto fail = [&](const std::string& what) { throw InputError(path + ": " + what); };
+  if (!doc.is_object()) fail("expected a JSON object");
+  if (doc.value("format", std::string()) != "humsynth.markerset/1") {
+    fail("\"format\" must be \"humsynth.markerset/1\"");
+  }
+  MarkerSet set;
+  set.name = doc.contains("name") && doc["name"].is_string()
+                 ? doc["name"].get<std::string>()
+                 : std::filesystem::path(path).stem().string();
+  if (!doc.contains("segments") || !doc["segments"].is_object()) {
+    fail("\"segments\" must be an object from segment name to a list of marker labels");
+  }
+  for (const auto& [segment, labels] : doc["segments"].items()) {
+    if (SegmentIndex(segment) < 0) {
+      std::string known;
+      for (const auto& s : Segments()) known += (known.empty() ? "" : ", ") + s.name;
+      fail("segments: unknown segment '" + segment + "' (known: " + known + ")");
+    }
+    if (!labels.is_array()) fail("segments." + segment + ": expected a list of labels");
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      if (!labels[i].is_string()) {
+        fail("segments." + segment + "[" + std::to_string(i) + "]: expected a string label");
+      }
+      names.push_back(labels[i].get<std::string>());
+    }
+    set.segments.emplace_back(segment, std::move(names));
+  }
+  // Keep the body order whatever order the file used.
+  std::sort(set.segments.begin(), set.segments.end(), [](const auto& a, const auto& b) {
+    return SegmentIndex(a.first) < SegmentIndex(b.first);
+  });
+  return set;
+}
+
+MarkerSet ReadMarkerSet(const std::string& path) {
+  return ParseMarkerSet(ReadFileBytes(path), path);
+}
+
+std::string MarkerSetToJson(const MarkerSet& set) {
+  nlohmann::ordered_json doc;
+  doc["format"] = "humsynth.markerset/1";
+  doc["name"] = set.name;
+  doc["segments"] = nlohmann::ordered_json::object();
+  for (const auto& [segment, labels] : set.segments) doc["segments"][segment] = labels;
+  return doc.dump(2) + "\n";
+}
+
+double MarkerSetCoverage(const MarkerSet& set, const MarkerCapture& capture) {
+  const std::vector<std::string> labels = set.allLabels();
+  if (labels.empty()) return 0.0;
+  int present = 0;
+  for (const std::string& label : labels) present += capture.markerIndex(label) >= 0;
+  return static_cast<double>(present) / static_cast<double>(labels.size());
+}
+
+MarkerSet ChooseMarkerSet(const std::string& choice, const MarkerCapture& capture) {
+  for (const MarkerSet& set : BuiltinMarkerSets()) {
+    if (set.name == choice) return set;
+  }
+  if (!choice.empty()) return ReadMarkerSet(choice);
+  const std::filesystem::path beside =
+      std::filesystem::path(capture.path).parent_path() / "markerset.json";
+  if (std::filesystem::exists(beside)) return ReadMarkerSet(beside.string());
+
+  std::vector<std::pair<double, MarkerSet>> scored;
+  for (MarkerSet& set : BuiltinMarkerSets()) {
+    const double coverage = MarkerSetCoverage(set, capture);
+    scored.emplace_back(coverage, std::move(set));
+  }
+  std::sort(scored.begin(), scored.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+  if (scored[0].first >= 0.6 && scored[0].first - scored[1].first >= 0.1) return scored[0].second;
+  char detail[160];
+  std::snprintf(detail, sizeof detail, "%s %.0f %%, %s %.0f %%", scored[0].second.name.c_str(),
+                100 * scored[0].first, scored[1].second.name.c_str(), 100 * scored[1].first);
+  throw InputError(capture.path + ": the marker labels match no built-in marker set clearly (" +
+                   detail +
+                   " of their labels present); pass --markerset plug-in-gait, cmu or "
+                   "a humsynth.markerset/1 file");
+}
+
+}  // namespace humsynth::synth

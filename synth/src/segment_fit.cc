@@ -1,0 +1,276 @@
+#include <humsynth/synth/body_model.h>
+#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/segment_fit.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace humsynth::synth {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// One segment's cluster during fitting: the capture's point indices and its reference shape.
+struct Cluster {
+  std::string segment;
+  std::vector<int> points;
+  std::vector<std::string> labels;
+  std::vector<Eigen::Vector3d> reference;  // world, at the reference frame
+  std::vector<bool> known;                 // reference[k] was set
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+};
+
+std::string Join(const std::vector<std::string>& labels) {
+  std::string text;
+  for (const std::string& label : labels) text += (text.empty() ? "" : ", ") + label;
+  return text;
+}
+
+// Horn's method on already-gathered point pairs; also checks the spread of `a`.
+RigidFit Fit(const Eigen::Vector3d* a, const Eigen::Vector3d* b, int n, double min_spread) {
+  RigidFit fit;
+  if (n < 3) return fit;
+  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
+  for (int k = 0; k < n; ++k) {
+    ca += a[k];
+    cb += b[k];
+  }
+  ca /= n;
+  cb /= n;
+  Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d da = a[k] - ca;
+    s += da * (b[k] - cb).transpose();
+    cov += da * da.transpose();
+  }
+  // Points on a line leave the rotation about it free: need a second principal spread.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread;
+  spread.computeDirect(cov / n, Eigen::EigenvaluesOnly);
+  if (!(spread.eigenvalues()[1] >= min_spread * min_spread)) return fit;
+
+  Eigen::Matrix4d m;
+  m << s(0, 0) + s(1, 1) + s(2, 2), s(1, 2) - s(2, 1), s(2, 0) - s(0, 2), s(0, 1) - s(1, 0),  //
+      s(1, 2) - s(2, 1), s(0, 0) - s(1, 1) - s(2, 2), s(0, 1) + s(1, 0), s(2, 0) + s(0, 2),   //
+      s(2, 0) - s(0, 2), s(0, 1) + s(1, 0), -s(0, 0) + s(1, 1) - s(2, 2), s(1, 2) + s(2, 1),  //
+      s(0, 1) - s(1, 0), s(2, 0) + s(0, 2), s(1, 2) + s(2, 1), -s(0, 0) - s(1, 1) + s(2, 2);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(m);
+  const Eigen::Vector4d q = eig.eigenvectors().col(3);  // largest eigenvalue last
+  fit.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+  fit.translation = cb - fit.rotation * ca;
+  double sum = 0.0;
+  for (int k = 0; k < n; ++k) sum += (fit.rotation * a[k] + fit.translation - b[k]).squaredNorm();
+  fit.rms_m = std::sqrt(sum / n);
+  fit.valid = true;
+  return fit;
+}
+
+}  // namespace
+
+RigidFit FitRigidMotion(const std::vector<Eigen::Vector3d>& a,
+                        const std::vector<Eigen::Vector3d>& b) {
+  if (a.size() != b.size()) return {};
+  return Fit(a.data(), b.data(), static_cast<int>(a.size()), 1e-9);
+}
+
+SegmentFrames FitSegmentFrames(const MarkerCapture& capture, const MarkerSet& set,
+                               const SegmentFitOptions& options) {
+  SegmentFrames out;
+  out.source = capture.path;
+  out.rate_hz = capture.rate_hz;
+  out.frame_count = capture.frameCount();
+  const int frames = out.frame_count;
+  const Eigen::Matrix3d to_world = UpAxisRotation(options.up ? options.up : capture.up_axis);
+
+  // World positions once, so every segment reads the same converted data.
+  std::vector<Eigen::Vector3d> world(capture.positions.size());
+  for (std::size_t i = 0; i < world.size(); ++i) world[i] = to_world * capture.positions[i];
+  const int stride = capture.pointCount();
+  auto at = [&](int frame, int point) -> const Eigen::Vector3d& {
+    return world[static_cast<std::size_t>(frame) * stride + point];
+  };
+  auto visible = [&](int frame, int point) { return !at(frame, point).hasNaN(); };
+
+  std::vector<Cluster> clusters;
+  for (const auto& segment : Segments()) {
+    const std::vector<std::string>* labels = set.find(segment.name);
+    if (!labels) continue;
+    Cluster cluster{segment.name, {}, {}, {}, {}, {}};
+    std::vector<std::string> absent;
+    for (const std::string& label : *labels) {
+      const int index = capture.markerIndex(label);
+      if (index < 0) {
+        absent.push_back(label);
+      } else {
+        cluster.points.push_back(index);
+        cluster.labels.push_back(label);
+      }
+    }
+    if (!absent.empty()) {
+      out.messages.push_back(segment.name + ": marker" + (absent.size() > 1 ? "s " : " ") +
+                             Join(absent) + " not in the file");
+    }
+    if (cluster.points.size() < 3) {
+      out.messages.push_back(segment.name + ": " + std::to_string(cluster.points.size()) +
+                             " of its markers in the file (" + Join(cluster.labels) +
+                             "), at least 3 needed: not tracked");
+      continue;
+    }
+    clusters.push_back(std::move(cluster));
+  }
+
+  // A segment can be fitted in a frame when ≥ 3 of its markers are visible there; the reference
+  // frame needs every cluster fittable from its own visible markers.
+  auto countVisible = [&](const Cluster& c, int frame) {
+    int n = 0;
+    for (int p : c.points) n += visible(frame, p);
+    return n;
+  };
+  std::vector<Cluster> kept;
+  for (Cluster& c : clusters) {
+    bool any = false;
+    for (int f = 0; f < frames && !any; ++f) any = countVisible(c, f) >= 3;
+    if (any) {
+      kept.push_back(std::move(c));
+    } else {
+      out.messages.push_back(c.segment + ": never 3 markers visible in one frame: not tracked");
+    }
+  }
+  clusters = std::move(kept);
+  if (clusters.empty()) {
+    throw InputError(capture.path + ": no segment of marker set '" + set.name +
+                     "' can be tracked (see the messages above for each segment)");
+  }
+
+  int reference = -1;
+  if (options.reference_frame) {
+    reference = *options.reference_frame;
+    if (reference < 0 || reference >= frames) {
+      throw InputError(capture.path + ": --reference-frame " + std::to_string(reference) +
+                       " is outside the capture's frames 0.." + std::to_string(frames - 1));
+    }
+    for (const Cluster& c : clusters) {
+      if (countVisible(c, reference) < 3) {
+        throw InputError(capture.path + ": frame " + std::to_string(reference) + ": segment " +
+                         c.segment +
+                         " has fewer than 3 visible markers there, so it cannot be "
+                         "the reference frame");
+      }
+    }
+  } else {
+    for (int f = 0; f < frames && reference < 0; ++f) {
+      bool all = true;
+      for (const Cluster& c : clusters) all = all && countVisible(c, f) >= 3;
+      if (all) reference = f;
+    }
+    if (reference < 0) {
+      // No frame sees everything: take the one that sees the most and leave out the rest.
+      int best = -1, best_count = -1;
+      for (int f = 0; f < frames; ++f) {
+        int n = 0;
+        for (const Cluster& c : clusters) n += countVisible(c, f) >= 3;
+        if (n > best_count) best = f, best_count = n;
+      }
+      reference = best;
+      std::vector<Cluster> seen;
+      for (Cluster& c : clusters) {
+        if (countVisible(c, reference) >= 3) {
+          seen.push_back(std::move(c));
+        } else {
+          out.messages.push_back(c.segment + ": not visible at reference frame " +
+                                 std::to_string(reference) +
+                                 " (no frame shows every segment): not tracked");
+        }
+      }
+      clusters = std::move(seen);
+    }
+  }
+  out.reference_frame = reference;
+
+  for (Cluster& c : clusters) {
+    const int n = static_cast<int>(c.points.size());
+    c.reference.assign(n, Eigen::Vector3d::Zero());
+    c.known.assign(n, false);
+    for (int k = 0; k < n; ++k) {
+      if (visible(reference, c.points[k])) {
+        c.reference[k] = at(reference, c.points[k]);
+        c.known[k] = true;
+      }
+    }
+    // Hidden at the reference: carry the marker back from the nearest frame that sees it and at
+    // least 3 of the markers known at the reference.
+    for (int k = 0; k < n; ++k) {
+      if (c.known[k]) continue;
+      for (int d = 1; d < frames && !c.known[k]; ++d) {
+        for (int f : {reference - d, reference + d}) {
+          if (f < 0 || f >= frames || c.known[k] || !visible(f, c.points[k])) continue;
+          std::vector<Eigen::Vector3d> a, b;
+          for (int j = 0; j < n; ++j) {
+            if (c.known[j] && visible(f, c.points[j])) {
+              a.push_back(c.reference[j]);
+              b.push_back(at(f, c.points[j]));
+            }
+          }
+          const RigidFit fit = Fit(b.data(), a.data(), static_cast<int>(a.size()),
+                                   options.min_spread_m);  // frame f → reference
+          if (!fit.valid) continue;
+          c.reference[k] = fit.rotation * at(f, c.points[k]) + fit.translation;
+          c.known[k] = true;
+        }
+      }
+    }
+    std::vector<std::string> dropped;
+    for (int k = n - 1; k >= 0; --k) {
+      if (c.known[k]) continue;
+      dropped.push_back(c.labels[k]);
+      c.points.erase(c.points.begin() + k);
+      c.labels.erase(c.labels.begin() + k);
+      c.reference.erase(c.reference.begin() + k);
+      c.known.erase(c.known.begin() + k);
+    }
+    if (!dropped.empty()) {
+      out.messages.push_back(c.segment + ": marker" + (dropped.size() > 1 ? "s " : " ") +
+                             Join(dropped) +
+                             " never seen together with 3 others: left out of the cluster");
+    }
+    c.centroid = Eigen::Vector3d::Zero();
+    for (const auto& p : c.reference) c.centroid += p;
+    c.centroid /= static_cast<double>(c.reference.size());
+  }
+
+  std::vector<Eigen::Vector3d> a, b;
+  for (const Cluster& c : clusters) {
+    SegmentTrack track;
+    track.name = c.segment;
+    track.markers = c.labels;
+    track.pose.assign(frames, DualQuaterniond::Identity());
+    track.tracked.assign(frames, 0);
+    track.residual_m.assign(frames, kNaN);
+    const int n = static_cast<int>(c.points.size());
+    a.resize(n);
+    b.resize(n);
+    for (int f = 0; f < frames; ++f) {
+      int m = 0;
+      for (int k = 0; k < n; ++k) {
+        if (!visible(f, c.points[k])) continue;
+        a[m] = c.reference[k];
+        b[m] = at(f, c.points[k]);
+        ++m;
+      }
+      const RigidFit fit = Fit(a.data(), b.data(), m, options.min_spread_m);
+      if (!fit.valid) continue;
+      // The segment frame sits at the reference centroid, world-aligned at the reference.
+      track.pose[f] = DualQuaterniond::FromRotationTranslation(
+          fit.rotation, fit.rotation * c.centroid + fit.translation);
+      track.tracked[f] = 1;
+      track.residual_m[f] = fit.rms_m;
+    }
+    out.segments.push_back(std::move(track));
+  }
+  return out;
+}
+
+}  // namespace humsynth::synth

@@ -1,0 +1,196 @@
+#include <humsynth/synth/atomic_file.h>
+#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/skeleton.h>
+
+#include <nlohmann/json.hpp>
+
+namespace humsynth::synth {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json Vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+Json Pair(const ErrorPair& e) { return Json{{"rms", e.rms}, {"max", e.max}}; }
+
+// Reading with messages that name the field: "skeleton.json: joints[3].center: expected ...".
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void Fail(const std::string& where, const std::string& what) const {
+    throw InputError(path_ + ": " + where + ": " + what);
+  }
+  const Json& Field(const Json& object, const char* key, const std::string& where) const {
+    if (!object.is_object() || !object.contains(key))
+      Fail(where, std::string("missing \"") + key + "\"");
+    return object.at(key);
+  }
+  std::string String(const Json& object, const char* key, const std::string& where) const {
+    const Json& v = Field(object, key, where);
+    if (!v.is_string()) Fail(where + "." + key, "expected a string");
+    return v.get<std::string>();
+  }
+  double Number(const Json& v, const std::string& where) const {
+    if (!v.is_number()) Fail(where, "expected a number");
+    return v.get<double>();
+  }
+  Eigen::Vector3d Vector(const Json& v, const std::string& where) const {
+    if (!v.is_array() || v.size() != 3) Fail(where, "expected [x, y, z]");
+    return {Number(v[0], where + "[0]"), Number(v[1], where + "[1]"), Number(v[2], where + "[2]")};
+  }
+  ErrorPair Errors(const Json& v, const std::string& where) const {
+    return {Number(Field(v, "rms", where), where + ".rms"),
+            Number(Field(v, "max", where), where + ".max")};
+  }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+const SkeletonJoint* Skeleton::find(const std::string& name) const {
+  for (const SkeletonJoint& joint : joints) {
+    if (joint.name == name) return &joint;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> Skeleton::hingeNames() const {
+  std::vector<std::string> names;
+  for (const SkeletonJoint& joint : joints) {
+    for (std::string& hinge : joint.joint().hingeNames()) names.push_back(std::move(hinge));
+  }
+  return names;
+}
+
+int Skeleton::dof() const {
+  int n = 0;
+  for (const SkeletonJoint& joint : joints) n += DegreesOfFreedom(joint.type);
+  return n;
+}
+
+std::string SkeletonToJson(const Skeleton& skeleton) {
+  Json doc;
+  doc["format"] = "humsynth.skeleton/1";
+  doc["units"] = {{"length", "m"}, {"angle", "rad"}, {"time", "s"}};
+  doc["source"] = skeleton.source;
+  doc["reference_frame"] = {{"index", skeleton.reference_frame},
+                            {"time", skeleton.reference_time_s}};
+  doc["segments"] = Json::array();
+  for (const SegmentDef& s : skeleton.segments) {
+    doc["segments"].push_back({{"name", s.name}, {"parent", s.parent}});
+  }
+  doc["joints"] = Json::array();
+  for (const SkeletonJoint& j : skeleton.joints) {
+    Json joint;
+    joint["name"] = j.name;
+    joint["type"] = std::string(JointTypeName(j.type));
+    joint["parent"] = j.parent;
+    joint["child"] = j.child;
+    joint["center"] = Vec(j.center);
+    joint["axes"] = Json::array();
+    for (const Eigen::Vector3d& axis : j.axes) joint["axes"].push_back(Vec(axis));
+    if (j.error) {
+      joint["error"] = {{"dq", Pair(j.error->dq)},
+                        {"position_m", Pair(j.error->position_m)},
+                        {"rotation_rad", Pair(j.error->rotation_rad)}};
+    }
+    joint["frames_used"] = j.frames_used;
+    joint["solve_seconds"] = j.solve_seconds;
+    joint["hinge_ranges"] = Json::array();
+    for (const HingeRange& r : j.hinge_ranges) {
+      joint["hinge_ranges"].push_back({{"hinge", r.hinge}, {"min", r.min}, {"max", r.max}});
+    }
+    joint["observability"] = j.observability;
+    doc["joints"].push_back(std::move(joint));
+  }
+  return doc.dump(2) + "\n";
+}
+
+Skeleton ParseSkeleton(const std::string& text, const std::string& path) {
+  Json doc;
+  try {
+    doc = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw InputError(path + ": byte " + std::to_string(e.byte) + ": not valid JSON (" + e.what() +
+                     ")");
+  }
+  const Reader r(path);
+  if (r.String(doc, "format", "top level") != "humsynth.skeleton/1") {
+    r.Fail("format", "expected \"humsynth.skeleton/1\"");
+  }
+  Skeleton skeleton;
+  if (doc.contains("source") && doc["source"].is_string()) skeleton.source = doc["source"];
+  const Json& ref = r.Field(doc, "reference_frame", "top level");
+  skeleton.reference_frame =
+      static_cast<int>(r.Number(r.Field(ref, "index", "reference_frame"), "reference_frame.index"));
+  skeleton.reference_time_s =
+      r.Number(r.Field(ref, "time", "reference_frame"), "reference_frame.time");
+  const Json& segments = r.Field(doc, "segments", "top level");
+  if (!segments.is_array()) r.Fail("segments", "expected a list");
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const std::string where = "segments[" + std::to_string(i) + "]";
+    skeleton.segments.push_back(
+        {r.String(segments[i], "name", where), r.String(segments[i], "parent", where)});
+  }
+  const Json& joints = r.Field(doc, "joints", "top level");
+  if (!joints.is_array()) r.Fail("joints", "expected a list");
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const Json& j = joints[i];
+    const std::string where = "joints[" + std::to_string(i) + "]";
+    SkeletonJoint joint;
+    joint.name = r.String(j, "name", where);
+    joint.type = ParseJointType(r.String(j, "type", where), path + ": " + where + ".type");
+    joint.parent = r.String(j, "parent", where);
+    joint.child = r.String(j, "child", where);
+    joint.center = r.Vector(r.Field(j, "center", where), where + ".center");
+    const Json& axes = r.Field(j, "axes", where);
+    if (!axes.is_array()) r.Fail(where + ".axes", "expected a list of [x, y, z]");
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      joint.axes.push_back(r.Vector(axes[k], where + ".axes[" + std::to_string(k) + "]"));
+    }
+    try {
+      joint.joint().Validate(1e-6);
+    } catch (const std::invalid_argument& e) {
+      r.Fail(where, e.what());
+    }
+    if (j.contains("error")) {
+      const Json& e = j["error"];
+      joint.error = JointErrors{
+          r.Errors(r.Field(e, "dq", where + ".error"), where + ".error.dq"),
+          r.Errors(r.Field(e, "position_m", where + ".error"), where + ".error.position_m"),
+          r.Errors(r.Field(e, "rotation_rad", where + ".error"), where + ".error.rotation_rad")};
+    }
+    if (j.contains("frames_used")) {
+      joint.frames_used = static_cast<int>(r.Number(j["frames_used"], where + ".frames_used"));
+    }
+    if (j.contains("solve_seconds")) {
+      joint.solve_seconds = r.Number(j["solve_seconds"], where + ".solve_seconds");
+    }
+    if (j.contains("hinge_ranges") && j["hinge_ranges"].is_array()) {
+      for (std::size_t k = 0; k < j["hinge_ranges"].size(); ++k) {
+        const Json& h = j["hinge_ranges"][k];
+        const std::string w = where + ".hinge_ranges[" + std::to_string(k) + "]";
+        joint.hinge_ranges.push_back({r.String(h, "hinge", w), r.Number(r.Field(h, "min", w), w),
+                                      r.Number(r.Field(h, "max", w), w)});
+      }
+    }
+    if (j.contains("observability") && j["observability"].is_array()) {
+      for (const Json& o : j["observability"]) {
+        if (o.is_string()) joint.observability.push_back(o);
+      }
+    }
+    skeleton.joints.push_back(std::move(joint));
+  }
+  return skeleton;
+}
+
+Skeleton ReadSkeleton(const std::string& path) { return ParseSkeleton(ReadFileBytes(path), path); }
+
+void WriteSkeleton(const std::string& path, const Skeleton& skeleton) {
+  WriteFileAtomically(path, SkeletonToJson(skeleton));
+}
+
+}  // namespace humsynth::synth
