@@ -13,10 +13,12 @@ humsynth_add_test(synth_test
     synth/dual_quaternion_test.cc
     synth/error_metric_test.cc
     synth/joint_models_test.cc
+    synth/marker_set_test.cc
     synth/performer_test.cc
     synth/segment_fit_test.cc
+    synth/skeleton_test.cc
     synth/trc_test.cc
-  LIBS humsynth::synth humsynth_test_support Ceres::ceres)
+  LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)
 
 humsynth_add_test(mjcf_export_test
   SOURCES mjcf_export/chain_mjcf_test.cc

@@ -1,0 +1,102 @@
+#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/performer.h>
+#include <humsynth/synth/skeleton.h>
+#include <humsynth/synth/trajectory.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace humsynth::synth {
+namespace {
+
+using ::testing::HasSubstr;
+
+Skeleton Truth() {
+  PerformerOptions o;
+  o.frames = 10;
+  return GeneratePerformer(o).truth;
+}
+
+TEST(Skeleton, JsonRoundTripIsExact) {
+  Skeleton s = Truth();
+  s.joints[3].error = JointErrors{{1e-3, 2e-3}, {0.5e-3, 1.5e-3}, {0.01, 0.02}};
+  s.joints[3].hinge_ranges = {{"elbow_l_1", -0.1, 1.9}, {"elbow_l_2", -0.7, 0.4}};
+  s.joints[3].observability = {"the centre along g2 is weakly determined"};
+  const Skeleton back = ParseSkeleton(SkeletonToJson(s), "skeleton.json");
+  ASSERT_EQ(back.joints.size(), s.joints.size());
+  for (std::size_t i = 0; i < s.joints.size(); ++i) {
+    EXPECT_EQ(back.joints[i].name, s.joints[i].name);
+    EXPECT_EQ(back.joints[i].type, s.joints[i].type);
+    EXPECT_EQ(back.joints[i].center, s.joints[i].center);  // bit-exact: JSON keeps 17 digits
+    EXPECT_EQ(back.joints[i].axes, s.joints[i].axes);
+  }
+  EXPECT_EQ(back.joints[3].error->rotation_rad.max, 0.02);
+  EXPECT_EQ(back.joints[3].hinge_ranges[1].hinge, "elbow_l_2");
+  EXPECT_EQ(back.joints[3].observability.size(), 1u);
+  EXPECT_EQ(back.segments.size(), 15u);
+  EXPECT_EQ(back.hingeNames(), s.hingeNames());
+}
+
+TEST(Skeleton, FollowsTheDesignedFormat) {
+  const auto doc = nlohmann::json::parse(SkeletonToJson(Truth()));
+  EXPECT_EQ(doc["format"], "humsynth.skeleton/1");
+  EXPECT_EQ(doc["units"]["length"], "m");
+  EXPECT_EQ(doc["reference_frame"]["index"], 0);
+  const auto& neck = doc["joints"][1];
+  EXPECT_EQ(neck["name"], "neck");
+  EXPECT_EQ(neck["type"], "S");
+  EXPECT_EQ(neck["parent"], "thorax");
+  EXPECT_EQ(neck["child"], "head");
+  EXPECT_EQ(neck["center"].size(), 3u);
+  EXPECT_EQ(neck["axes"].size(), 3u);
+}
+
+TEST(Skeleton, ParseErrorsNameTheField) {
+  const std::string good = SkeletonToJson(Truth());
+  auto message = [](const std::string& text) {
+    try {
+      ParseSkeleton(text, "sk.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message(good.substr(0, 100)), HasSubstr("sk.json: byte"));
+  auto doc = nlohmann::json::parse(good);
+  doc["joints"][2]["center"] = {1, 2};
+  EXPECT_THAT(message(doc.dump()), HasSubstr("joints[2].center: expected [x, y, z]"));
+  doc = nlohmann::json::parse(good);
+  doc["joints"][3]["type"] = "ball";
+  EXPECT_THAT(message(doc.dump()), HasSubstr("joints[3].type"));
+  doc = nlohmann::json::parse(good);
+  doc["joints"][3]["axes"][1] = {0.0, 0.0, 2.0};
+  EXPECT_THAT(message(doc.dump()), HasSubstr("joints[3]"));
+  doc = nlohmann::json::parse(good);
+  doc["format"] = "humsynth.skeleton/9";
+  EXPECT_THAT(message(doc.dump()), HasSubstr("format"));
+}
+
+TEST(Trajectory, CsvHasTheDesignedHeaderAndEmptyCellsForUnknowns) {
+  Trajectory t;
+  t.hinges = {"neck_1", "wrist_l"};
+  t.time_s = {0.0, 0.5};
+  t.root = {DualQuaterniond::Identity(),
+            DualQuaterniond::FromTranslation(Eigen::Vector3d(0.1, 0.2, 0.3))};
+  t.angles = {0.0, 0.25, std::nan(""), -1.0 / 3.0};
+  std::istringstream csv(TrajectoryToCsv(t));
+  std::string header, row0, row1;
+  std::getline(csv, header);
+  std::getline(csv, row0);
+  std::getline(csv, row1);
+  EXPECT_EQ(header, "time,root_x,root_y,root_z,root_qw,root_qx,root_qy,root_qz,neck_1,wrist_l");
+  EXPECT_EQ(row0, "0,0,0,0,1,0,0,0,0,0.25");
+  EXPECT_THAT(row1, HasSubstr(",,"));  // the NaN
+  EXPECT_THAT(row1, HasSubstr("-0.33333333333333331"));  // 17 digits
+}
+
+}  // namespace
+}  // namespace humsynth::synth
