@@ -19,6 +19,7 @@ humsynth_add_library(synth
     src/segment_fit.cc
     src/skeleton.cc
     src/trajectory.cc
+    src/two_marker_segments.cc
     src/segment_frames.cc
     src/trc.cc
   PUBLIC_LIBS Eigen3::Eigen

@@ -2,6 +2,8 @@
 #include <humsynth/synth/input_error.h>
 #include <humsynth/synth/segment_fit.h>
 
+#include "internal/two_marker_segments.h"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -78,7 +80,16 @@ RigidFit FitRigidMotion(const std::vector<Eigen::Vector3d>& a,
 
 SegmentFrames FitSegmentFrames(const MarkerCapture& capture, const MarkerSet& set,
                                const SegmentFitOptions& options) {
+  internal::Completion completion = internal::CompleteTwoMarkerSegments(capture, set, options);
+  if (completion.changed) {
+    SegmentFrames out = FitSegmentFrames(completion.capture, completion.set, options);
+    out.source = capture.path;
+    out.messages.insert(out.messages.begin(), completion.messages.begin(),
+                        completion.messages.end());
+    return out;
+  }
   SegmentFrames out;
+  out.messages = std::move(completion.messages);
   out.source = capture.path;
   out.rate_hz = capture.rate_hz;
   out.frame_count = capture.frameCount();

@@ -161,7 +161,7 @@ TEST(FitSegmentFrames, SegmentsWithTooFewMarkersAreLeftOutWithAMessage) {
   const Performer p = GeneratePerformer(options);
   MarkerSet set = p.marker_set;
   for (auto& [segment, labels] : set.segments) {
-    if (segment == "thigh_l") labels = {"thigh_l_1", "thigh_l_2"};
+    if (segment == "thigh_l") labels = {"thigh_l_1"};
     if (segment == "foot_r") labels.push_back("RTOE");
   }
   const SegmentFrames fitted = FitSegmentFrames(p.markers, set);
@@ -171,8 +171,57 @@ TEST(FitSegmentFrames, SegmentsWithTooFewMarkersAreLeftOutWithAMessage) {
   for (const std::string& m : fitted.messages) all += m + "\n";
   EXPECT_THAT(
       all,
-      HasSubstr("thigh_l: 2 of its markers in the file (thigh_l_1, thigh_l_2), at least 3 needed"));
+      HasSubstr("thigh_l: 1 of its markers in the file (thigh_l_1), at least 3 needed"));
   EXPECT_THAT(all, HasSubstr("foot_r: marker RTOE not in the file"));
+}
+
+// Plug-in Gait and CMU put two markers on the thigh; the hip centre completes the cluster.
+MarkerSet WithTwoThighMarkers(MarkerSet set) {
+  for (auto& [segment, labels] : set.segments) {
+    if (segment == "thigh_l" || segment == "thigh_r") labels.resize(2);
+  }
+  return set;
+}
+
+TEST(FitSegmentFrames, TwoMarkerThighIsCompletedWithTheHipCentre) {
+  PerformerOptions options;
+  options.motion = PerformerMotion::kRom;
+  options.frames = 400;
+  const Performer p = GeneratePerformer(options);
+  const SegmentFrames fitted = FitSegmentFrames(p.markers, WithTwoThighMarkers(p.marker_set));
+  ASSERT_NE(fitted.find("thigh_l"), nullptr);
+  EXPECT_THAT(fitted.messages.front(), HasSubstr("completed with the hip_l centre"));
+  // Exact data lie exactly on the spheres; the 5x5 normal equations square a condition number
+  // of ~1e3 (marker radii ~0.3 m about a centre ~1 m from the origin), so ~1e-10 m, and the
+  // thigh's pose from three points 0.1–0.3 m apart inherits that: 1e-7 is a safe bound.
+  for (const char* name : {"thigh_l", "thigh_r"}) {
+    const SegmentTrack* fit = fitted.find(name);
+    const SegmentTrack* truth = p.true_segments.find(name);
+    for (int f = 0; f < options.frames; ++f) {
+      ASSERT_TRUE(fit->tracked[f]);
+      ASSERT_LE(RotationError(fit->pose[f], truth->pose[f]), 1e-7) << name << " frame " << f;
+    }
+  }
+}
+
+TEST(FitSegmentFrames, TwoMarkerThighWithNoise) {
+  PerformerOptions options;
+  options.motion = PerformerMotion::kWalk;
+  options.frames = 600;
+  options.noise_mm = 1.0;
+  const Performer p = GeneratePerformer(options);
+  const SegmentFrames fitted = FitSegmentFrames(p.markers, WithTwoThighMarkers(p.marker_set));
+  const SegmentTrack* fit = fitted.find("thigh_l");
+  const SegmentTrack* truth = p.true_segments.find("thigh_l");
+  ASSERT_NE(fit, nullptr);
+  ErrorStatistics rotation;
+  for (int f = 0; f < options.frames; ++f) rotation.Add(RotationError(fit->pose[f], truth->pose[f]));
+  // Three points: the two markers carry σ = 1 mm in the frame and again in the reference shape
+  // (σ·√2 ≈ 1.4 mm); the fitted centre's own error is smaller (1,200 samples). The rotation
+  // about the line through two of the points is set by the third one's distance from that line,
+  // at least the marker radius (~0.07 m): 1.4 mm / 0.07 m ≈ 0.02 rad, with a factor 2 for the
+  // worst geometry of a random seed, so 0.05 rad rms; a wrong centre gives tenths of a radian.
+  EXPECT_LT(rotation.rms(), 0.05);
 }
 
 TEST(FitSegmentFrames, ReferenceFrameOption) {

@@ -1,0 +1,13 @@
+#pragma once
+
+#include <humsynth/synth/performer.h>
+
+#include <ostream>
+#include <string>
+
+namespace humsynth::app {
+
+/// `humsynth generate … -o DIR`: writes a synthetic performer (DESIGN.md) and says what it wrote.
+void RunGenerate(const synth::PerformerOptions& options, const std::string& dir, std::ostream& out);
+
+}  // namespace humsynth::app

@@ -1,0 +1,164 @@
+#include "inspect_command.h"
+
+#include <humsynth/synth/bvh.h>
+#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/marker_capture.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+namespace humsynth::app {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+const char* TypeName(synth::PointType type) {
+  switch (type) {
+    case synth::PointType::kMarker:
+      return "marker";
+    case synth::PointType::kAngle:
+      return "angle";
+    case synth::PointType::kForce:
+      return "force";
+    case synth::PointType::kMoment:
+      return "moment";
+    case synth::PointType::kPower:
+      return "power";
+    case synth::PointType::kScalar:
+      return "scalar";
+    case synth::PointType::kReaction:
+      return "reaction";
+  }
+  return "marker";
+}
+
+std::string Extension(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+
+// JSON keys must be unique; a repeated label is listed again as "label (2)", "label (3)", …
+std::vector<std::string> UniqueKeys(const std::vector<std::string>& labels) {
+  std::map<std::string, int> seen;
+  std::vector<std::string> keys;
+  for (const std::string& label : labels) {
+    const int n = ++seen[label];
+    keys.push_back(n == 1 ? label : label + " (" + std::to_string(n) + ")");
+  }
+  return keys;
+}
+
+void InspectMarkers(const InspectOptions& options, std::ostream& out) {
+  const synth::MarkerCapture c = synth::ReadMarkerCapture(options.capture);
+  const int frames = c.frameCount();
+  if (options.frame < 0 || options.frame >= std::max(frames, 1)) {
+    throw InputError(options.capture + ": --frame " + std::to_string(options.frame) +
+                     " is outside the capture's frames 0.." + std::to_string(frames - 1));
+  }
+  std::vector<double> missing(c.pointCount(), 0.0);
+  for (int p = 0; p < c.pointCount(); ++p) {
+    int n = 0;
+    for (int f = 0; f < frames; ++f) n += !c.visible(f, p);
+    missing[p] = frames ? static_cast<double>(n) / frames : 0.0;
+  }
+  if (options.json) {
+    Json doc;
+    doc["path"] = c.path;
+    doc["format"] = c.format;
+    doc["frames"] = frames;
+    doc["rate_hz"] = c.rate_hz;
+    doc["first_frame"] = c.first_frame;
+    doc["units"] = c.units;
+    doc["up_axis"] = std::string(1, c.up_axis);
+    doc["labels"] = c.labels;
+    const std::vector<std::string> keys = UniqueKeys(c.labels);
+    Json types = Json::object(), gaps = Json::object(), positions = Json::object();
+    for (int p = 0; p < c.pointCount(); ++p) {
+      types[keys[p]] = TypeName(c.types[p]);
+      gaps[keys[p]] = missing[p];
+      if (frames > 0 && c.visible(options.frame, p)) {
+        const Eigen::Vector3d& v = c.position(options.frame, p);
+        positions[keys[p]] = Json::array({v.x(), v.y(), v.z()});
+      } else {
+        positions[keys[p]] = nullptr;
+      }
+    }
+    doc["types"] = types;
+    doc["missing_fraction"] = gaps;
+    doc["frame"] = options.frame;
+    doc["positions"] = positions;
+    doc["notes"] = c.notes;
+    out << doc.dump(2) << "\n";
+    return;
+  }
+  char line[256];
+  out << c.path << "\n";
+  std::snprintf(line, sizeof line, "  format      %s\n  frames      %d (first frame number %d)\n"
+                "  rate        %.6g Hz (%.2f s)\n  units       %s in the file, metres here\n"
+                "  up axis     %c (the format's convention; --up to override)\n",
+                c.format.c_str(), frames, c.first_frame, c.rate_hz,
+                c.rate_hz > 0 ? frames / c.rate_hz : 0.0, c.units.c_str(), c.up_axis);
+  out << line;
+  std::map<std::string, int> by_type;
+  for (synth::PointType t : c.types) ++by_type[TypeName(t)];
+  out << "  points      " << c.pointCount();
+  for (const auto& [type, n] : by_type) out << ", " << n << " " << type << (n > 1 ? "s" : "");
+  out << "\n  markers and missing samples:\n";
+  for (int p = 0; p < c.pointCount(); ++p) {
+    if (c.types[p] != synth::PointType::kMarker) continue;
+    std::snprintf(line, sizeof line, "    %-24s %6.1f %%\n", c.labels[p].c_str(), 100 * missing[p]);
+    out << line;
+  }
+  for (const std::string& note : c.notes) out << "  note: " << note << "\n";
+}
+
+void InspectBvh(const InspectOptions& options, std::ostream& out) {
+  const synth::BvhMotion m = synth::ReadBvh(options.capture);
+  if (options.json) {
+    Json doc;
+    doc["path"] = m.path;
+    doc["format"] = "BVH";
+    doc["frames"] = m.frame_count;
+    doc["rate_hz"] = m.rateHz();
+    doc["metres_per_unit"] = m.metres_per_unit;
+    Json joints = Json::array();
+    for (const synth::BvhJoint& j : m.joints) {
+      joints.push_back({{"name", j.name},
+                        {"parent", j.parent < 0 ? "" : m.joints[j.parent].name},
+                        {"channels", j.channels.size()}});
+    }
+    doc["joints"] = joints;
+    doc["notes"] = m.notes;
+    out << doc.dump(2) << "\n";
+    return;
+  }
+  char line[256];
+  std::snprintf(line, sizeof line, "%s\n  format      BVH\n  frames      %d\n  rate        %.6g Hz\n"
+                "  length unit %.6g m\n  joints      %zu\n",
+                m.path.c_str(), m.frame_count, m.rateHz(), m.metres_per_unit, m.joints.size());
+  out << line;
+  for (const synth::BvhJoint& j : m.joints) {
+    out << "    " << j.name << (j.parent >= 0 ? " (in " + m.joints[j.parent].name + ")" : "")
+        << ", " << j.channels.size() << " channels\n";
+  }
+  for (const std::string& note : m.notes) out << "  note: " << note << "\n";
+}
+
+}  // namespace
+
+void RunInspect(const InspectOptions& options, std::ostream& out) {
+  if (Extension(options.capture) == ".bvh") {
+    InspectBvh(options, out);
+  } else {
+    InspectMarkers(options, out);
+  }
+}
+
+}  // namespace humsynth::app
