@@ -1,6 +1,17 @@
 # synth: dual quaternions, joints, capture input, segment frames and the synthesis itself.
 # Depends on nothing of ours; Eigen is public (it is in the headers); nlohmann_json and Ceres stay
 # private.
+# The marker-set files of markersets/ are compiled in, so the program needs no data folder.
+file(GLOB humsynth_markerset_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/markersets/*.json")
+set(HUMSYNTH_EMBEDDED_MARKERSETS "")
+foreach(file IN LISTS humsynth_markerset_files)
+  file(READ "${file}" content)
+  string(APPEND HUMSYNTH_EMBEDDED_MARKERSETS "      R\"humsynth(${content})humsynth\",\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${file}")
+endforeach()
+configure_file(src/embedded_marker_sets.cc.in
+               "${CMAKE_CURRENT_BINARY_DIR}/embedded_marker_sets.cc" @ONLY)
+
 humsynth_add_library(synth
   SOURCES
     src/atomic_file.cc
@@ -8,6 +19,7 @@ humsynth_add_library(synth
     src/bvh.cc
     src/c3d_reader.cc
     src/c3d_writer.cc
+    "${CMAKE_CURRENT_BINARY_DIR}/embedded_marker_sets.cc"
     src/error_metric.cc
     src/example_chains.cc
     src/joint_models.cc

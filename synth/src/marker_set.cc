@@ -10,6 +10,9 @@
 #include <set>
 
 namespace humsynth::synth {
+namespace internal {
+const std::vector<std::string>& EmbeddedMarkerSetFiles();
+}  // namespace internal
 namespace {
 
 // Both built-ins share the upper body and most of the legs; they differ at the pelvis, shank
@@ -82,7 +85,13 @@ MarkerSet CmuMarkerSet() {
                     {"foot", {"ANK", "HEE", "TOE", "MT5"}}});
 }
 
-std::vector<MarkerSet> BuiltinMarkerSets() { return {PluginGaitMarkerSet(), CmuMarkerSet()}; }
+std::vector<MarkerSet> BuiltinMarkerSets() {
+  std::vector<MarkerSet> sets = {PluginGaitMarkerSet(), CmuMarkerSet()};
+  for (const std::string& text : internal::EmbeddedMarkerSetFiles()) {
+    sets.push_back(ParseMarkerSet(text, "built-in marker set"));
+  }
+  return sets;
+}
 
 MarkerSet ParseMarkerSet(const std::string& text, const std::string& path) {
   nlohmann::json doc;

@@ -21,11 +21,20 @@ MarkerCapture CaptureWithLabels(const std::vector<std::string>& labels, const st
   return c;
 }
 
-TEST(MarkerSet, BuiltinsCoverEverySegmentWithAtLeastTwoMarkers) {
-  for (const MarkerSet& set : BuiltinMarkerSets()) {
+TEST(MarkerSet, FullBodyBuiltinsCoverEverySegmentWithAtLeastTwoMarkers) {
+  for (const MarkerSet& set : {PluginGaitMarkerSet(), CmuMarkerSet()}) {
     EXPECT_EQ(set.segments.size(), Segments().size()) << set.name;
     for (const auto& [segment, labels] : set.segments) {
       EXPECT_GE(labels.size(), 2u) << set.name << " " << segment;
+    }
+  }
+  // The files compiled in from markersets/ parse, and each segment they list has 3 markers.
+  const std::vector<MarkerSet> all = BuiltinMarkerSets();
+  ASSERT_EQ(all.size(), 7u);
+  for (std::size_t i = 2; i < all.size(); ++i) {
+    EXPECT_FALSE(all[i].segments.empty()) << all[i].name;
+    for (const auto& [segment, labels] : all[i].segments) {
+      EXPECT_GE(labels.size(), 3u) << all[i].name << " " << segment;
     }
   }
   EXPECT_EQ(CmuMarkerSet().allLabels().size(), 41u);  // the CMU database's 41-marker set

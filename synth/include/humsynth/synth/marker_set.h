@@ -25,7 +25,9 @@ struct MarkerSet {
 MarkerSet PluginGaitMarkerSet();
 /// The CMU database's 41-marker set (pelvis by LFWT RFWT LBWT RBWT; shank LSHN; foot LMT5).
 MarkerSet CmuMarkerSet();
-/// The built-ins by name ("plug-in-gait", "cmu"), or nullopt-like empty name when unknown.
+/// Every built-in: plug-in-gait, cmu, and the files of the repository's markersets/ folder
+/// (qualisys-gait, qtm-functional, opensim-gait2354, vicon-shoulder-arm, c3dorg-sample01),
+/// compiled in.
 std::vector<MarkerSet> BuiltinMarkerSets();
 
 /// Parses a marker-set file; throws InputError naming the file and what is wrong (JSON syntax
@@ -40,7 +42,7 @@ double MarkerSetCoverage(const MarkerSet& set, const MarkerCapture& capture);
 
 /// `choice` is a built-in name, a file path, or empty for automatic: a `markerset.json` beside
 /// the capture if there is one, else the built-in that clearly matches the labels (at least 60 %
-/// of its labels present and 10 points ahead of the other). Throws InputError saying what to pass
+/// of its labels present and 10 points ahead of the next). Throws InputError saying what to pass
 /// when nothing matches clearly.
 MarkerSet ChooseMarkerSet(const std::string& choice, const MarkerCapture& capture);
 
