@@ -4,7 +4,8 @@
 
 namespace humsynth::app {
 
-void RunGenerate(const synth::PerformerOptions& options, const std::string& dir, std::ostream& out) {
+void RunGenerate(const synth::PerformerOptions& options, const std::string& dir,
+                 std::ostream& out) {
   const synth::Performer performer = synth::GeneratePerformer(options);
   synth::WritePerformer(performer, dir);
   char line[256];

@@ -4,14 +4,13 @@
 #include <humsynth/synth/input_error.h>
 #include <humsynth/synth/marker_capture.h>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 
 namespace humsynth::app {
 namespace {
@@ -100,7 +99,8 @@ void InspectMarkers(const InspectOptions& options, std::ostream& out) {
   }
   char line[256];
   out << c.path << "\n";
-  std::snprintf(line, sizeof line, "  format      %s\n  frames      %d (first frame number %d)\n"
+  std::snprintf(line, sizeof line,
+                "  format      %s\n  frames      %d (first frame number %d)\n"
                 "  rate        %.6g Hz (%.2f s)\n  units       %s in the file, metres here\n"
                 "  up axis     %c (the format's convention; --up to override)\n",
                 c.format.c_str(), frames, c.first_frame, c.rate_hz,
@@ -140,7 +140,8 @@ void InspectBvh(const InspectOptions& options, std::ostream& out) {
     return;
   }
   char line[256];
-  std::snprintf(line, sizeof line, "%s\n  format      BVH\n  frames      %d\n  rate        %.6g Hz\n"
+  std::snprintf(line, sizeof line,
+                "%s\n  format      BVH\n  frames      %d\n  rate        %.6g Hz\n"
                 "  length unit %.6g m\n  joints      %zu\n",
                 m.path.c_str(), m.frame_count, m.rateHz(), m.metres_per_unit, m.joints.size());
   out << line;

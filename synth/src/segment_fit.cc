@@ -2,13 +2,13 @@
 #include <humsynth/synth/input_error.h>
 #include <humsynth/synth/segment_fit.h>
 
-#include "internal/two_marker_segments.h"
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+
+#include "internal/two_marker_segments.h"
 
 namespace humsynth::synth {
 namespace {
@@ -31,6 +31,51 @@ std::string Join(const std::vector<std::string>& labels) {
   return text;
 }
 
+// The unit eigenvector of the largest eigenvalue of Horn's symmetric, traceless 4x4 matrix. Newton
+// on the characteristic polynomial λ⁴ − ½tr(M²)λ² − ⅓tr(M³)λ + det M from an upper bound of the
+// largest root converges to it monotonically (Theobald's QCP idea); the eigenvector is then the
+// largest column of the adjugate of M − λI. A (nearly) repeated top eigenvalue leaves every column
+// tiny: Eigen's iterative solver takes over there. Several times faster than the solver alone.
+Eigen::Vector4d TopEigenvector(const Eigen::Matrix4d& m, double upper_bound) {
+  const Eigen::Matrix4d m2 = m * m;
+  const double c2 = -0.5 * m2.trace();
+  const double c1 = -(m2.cwiseProduct(m)).sum() / 3.0;
+  const double c0 = m.determinant();
+  double lambda = upper_bound;
+  for (int i = 0; i < 50; ++i) {
+    const double l2 = lambda * lambda;
+    const double f = (l2 + c2) * l2 + c1 * lambda + c0;
+    const double df = 4 * l2 * lambda + 2 * c2 * lambda + c1;
+    if (df == 0.0) break;
+    const double step = f / df;
+    lambda -= step;
+    if (std::abs(step) <= 1e-14 * std::abs(lambda)) break;
+  }
+  const Eigen::Matrix4d a = m - lambda * Eigen::Matrix4d::Identity();
+  Eigen::Vector4d best = Eigen::Vector4d::Zero();
+  double best_norm = 0.0;
+  static constexpr int kOthers[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Vector4d column;
+    for (int i = 0; i < 4; ++i) {
+      Eigen::Matrix3d minor;
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) minor(r, c) = a(kOthers[k][r], kOthers[i][c]);
+      }
+      column[i] = ((k + i) % 2 ? -1.0 : 1.0) * minor.determinant();
+    }
+    const double norm = column.squaredNorm();
+    if (norm > best_norm) best_norm = norm, best = column;
+  }
+  // Cofactors scale as the cube of the entries; below this the top eigenvalue is degenerate.
+  const double scale = upper_bound * upper_bound * upper_bound;
+  if (!(best_norm > 1e-16 * scale * scale)) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(m);
+    return eig.eigenvectors().col(3);
+  }
+  return best / std::sqrt(best_norm);
+}
+
 // Horn's method on already-gathered point pairs; also checks the spread of `a`.
 RigidFit Fit(const Eigen::Vector3d* a, const Eigen::Vector3d* b, int n, double min_spread) {
   RigidFit fit;
@@ -44,10 +89,13 @@ RigidFit Fit(const Eigen::Vector3d* a, const Eigen::Vector3d* b, int n, double m
   cb /= n;
   Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  double sum_squares = 0.0;  // Σ|a|² + Σ|b|², twice an upper bound of Horn's largest eigenvalue
   for (int k = 0; k < n; ++k) {
     const Eigen::Vector3d da = a[k] - ca;
-    s += da * (b[k] - cb).transpose();
+    const Eigen::Vector3d db = b[k] - cb;
+    s += da * db.transpose();
     cov += da * da.transpose();
+    sum_squares += da.squaredNorm() + db.squaredNorm();
   }
   // Points on a line leave the rotation about it free: need a second principal spread.
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread;
@@ -59,8 +107,7 @@ RigidFit Fit(const Eigen::Vector3d* a, const Eigen::Vector3d* b, int n, double m
       s(1, 2) - s(2, 1), s(0, 0) - s(1, 1) - s(2, 2), s(0, 1) + s(1, 0), s(2, 0) + s(0, 2),   //
       s(2, 0) - s(0, 2), s(0, 1) + s(1, 0), -s(0, 0) + s(1, 1) - s(2, 2), s(1, 2) + s(2, 1),  //
       s(0, 1) - s(1, 0), s(2, 0) + s(0, 2), s(1, 2) + s(2, 1), -s(0, 0) - s(1, 1) + s(2, 2);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(m);
-  const Eigen::Vector4d q = eig.eigenvectors().col(3);  // largest eigenvalue last
+  const Eigen::Vector4d q = TopEigenvector(m, 0.5 * sum_squares);
   fit.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
   fit.translation = cb - fit.rotation * ca;
   double sum = 0.0;

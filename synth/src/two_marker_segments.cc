@@ -4,7 +4,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
-
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -12,7 +11,7 @@
 namespace humsynth::synth::internal {
 namespace {
 
-constexpr int kMaxSamples = 20000;        // plenty for 5 unknowns; keeps long captures cheap
+constexpr int kMaxSamples = 20000;         // plenty for 5 unknowns; keeps long captures cheap
 constexpr double kMaxCentreSigma = 0.015;  // metres: beyond this the virtual marker misleads
 
 struct SphereFit {
@@ -131,9 +130,9 @@ Completion CompleteTwoMarkerSegments(const MarkerCapture& capture, const MarkerS
                 out.capture.positions.begin() + static_cast<std::size_t>(f + 1) * old_points,
                 positions.begin() + static_cast<std::size_t>(f) * (old_points + 1));
       positions[static_cast<std::size_t>(f) * (old_points + 1) + old_points] =
-          track->tracked[f] ? Eigen::Vector3d(to_world.transpose() *
-                                              track->pose[f].transformPoint(fit.centre))
-                            : Eigen::Vector3d::Constant(nan);
+          track->tracked[f]
+              ? Eigen::Vector3d(to_world.transpose() * track->pose[f].transformPoint(fit.centre))
+              : Eigen::Vector3d::Constant(nan);
     }
     out.capture.positions = std::move(positions);
     out.capture.labels.push_back(virtual_label);

@@ -1,9 +1,8 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <humsynth/synth/body_model.h>
 #include <humsynth/synth/input_error.h>
 #include <humsynth/synth/marker_set.h>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
@@ -13,7 +12,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-MarkerCapture CaptureWithLabels(const std::vector<std::string>& labels, const std::string& path = "x.c3d") {
+MarkerCapture CaptureWithLabels(const std::vector<std::string>& labels,
+                                const std::string& path = "x.c3d") {
   MarkerCapture c;
   c.path = path;
   c.labels = labels;
@@ -62,8 +62,9 @@ TEST(MarkerSet, ParseErrorsNameTheFileAndThePlace) {
   EXPECT_THAT(message("{\"format\": \"other\", \"segments\": {}}"), HasSubstr("\"format\""));
   EXPECT_THAT(message("{\"format\": \"humsynth.markerset/1\", \"segments\": {\"tail\": [\"A\"]}}"),
               HasSubstr("unknown segment 'tail'"));
-  EXPECT_THAT(message("{\"format\": \"humsynth.markerset/1\", \"segments\": {\"head\": [\"A\", 3]}}"),
-              HasSubstr("segments.head[1]: expected a string label"));
+  EXPECT_THAT(
+      message("{\"format\": \"humsynth.markerset/1\", \"segments\": {\"head\": [\"A\", 3]}}"),
+      HasSubstr("segments.head[1]: expected a string label"));
   EXPECT_THAT(message("{\"format\": \"humsynth.markerset/1\"}"), HasSubstr("\"segments\""));
   EXPECT_THAT(message("[1, 2]"), HasSubstr("expected a JSON object"));
 }

@@ -37,6 +37,27 @@ TEST(FitRigidMotion, RecoversAKnownMotion) {
   }
 }
 
+TEST(FitRigidMotion, HalfTurnsAndSymmetricClusters) {
+  // A half turn has w = 0 and symmetric clusters give Horn's matrix repeated eigenvalues in
+  // other places: the fast eigenvector path must still land on the right rotation.
+  const std::vector<Eigen::Vector3d> square = {
+      {0.1, 0.1, 0}, {-0.1, 0.1, 0}, {-0.1, -0.1, 0}, {0.1, -0.1, 0}, {0, 0, 0.05}};
+  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, 0),
+                                      Eigen::Vector3d(1, 1, 0).normalized()}) {
+    for (double angle : {M_PI, M_PI / 2, 1e-9, 0.0}) {
+      const DualQuaterniond motion = DualQuaterniond::FromRotationTranslation(
+          Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)), Eigen::Vector3d(0.3, -0.2, 1.0));
+      std::vector<Eigen::Vector3d> moved;
+      for (const auto& p : square) moved.push_back(motion.transformPoint(p));
+      const RigidFit fit = FitRigidMotion(square, moved);
+      ASSERT_TRUE(fit.valid);
+      EXPECT_LE(RotationError(DualQuaterniond::FromRotation(fit.rotation), motion), 1e-9)
+          << "angle " << angle;
+      EXPECT_LE(fit.rms_m, 1e-12);
+    }
+  }
+}
+
 TEST(FitRigidMotion, NeedsThreePointsOffALine) {
   const std::vector<Eigen::Vector3d> two = {{0, 0, 0}, {1, 0, 0}};
   EXPECT_FALSE(FitRigidMotion(two, two).valid);
@@ -169,9 +190,8 @@ TEST(FitSegmentFrames, SegmentsWithTooFewMarkersAreLeftOutWithAMessage) {
   EXPECT_NE(fitted.find("foot_r"), nullptr);
   std::string all;
   for (const std::string& m : fitted.messages) all += m + "\n";
-  EXPECT_THAT(
-      all,
-      HasSubstr("thigh_l: 1 of its markers in the file (thigh_l_1), at least 3 needed"));
+  EXPECT_THAT(all,
+              HasSubstr("thigh_l: 1 of its markers in the file (thigh_l_1), at least 3 needed"));
   EXPECT_THAT(all, HasSubstr("foot_r: marker RTOE not in the file"));
 }
 
@@ -215,7 +235,8 @@ TEST(FitSegmentFrames, TwoMarkerThighWithNoise) {
   const SegmentTrack* truth = p.true_segments.find("thigh_l");
   ASSERT_NE(fit, nullptr);
   ErrorStatistics rotation;
-  for (int f = 0; f < options.frames; ++f) rotation.Add(RotationError(fit->pose[f], truth->pose[f]));
+  for (int f = 0; f < options.frames; ++f)
+    rotation.Add(RotationError(fit->pose[f], truth->pose[f]));
   // Three points: the two markers carry σ = 1 mm in the frame and again in the reference shape
   // (σ·√2 ≈ 1.4 mm); the fitted centre's own error is smaller (1,200 samples). The rotation
   // about the line through two of the points is set by the third one's distance from that line,

@@ -1,10 +1,9 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <humsynth/synth/input_error.h>
 #include <humsynth/synth/performer.h>
 #include <humsynth/synth/skeleton.h>
 #include <humsynth/synth/trajectory.h>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -94,7 +93,7 @@ TEST(Trajectory, CsvHasTheDesignedHeaderAndEmptyCellsForUnknowns) {
   std::getline(csv, row1);
   EXPECT_EQ(header, "time,root_x,root_y,root_z,root_qw,root_qx,root_qy,root_qz,neck_1,wrist_l");
   EXPECT_EQ(row0, "0,0,0,0,1,0,0,0,0,0.25");
-  EXPECT_THAT(row1, HasSubstr(",,"));  // the NaN
+  EXPECT_THAT(row1, HasSubstr(",,"));                    // the NaN
   EXPECT_THAT(row1, HasSubstr("-0.33333333333333331"));  // 17 digits
 }
 
