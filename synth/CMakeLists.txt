@@ -22,6 +22,7 @@ humsynth_add_library(synth
     "${CMAKE_CURRENT_BINARY_DIR}/embedded_marker_sets.cc"
     src/error_metric.cc
     src/example_chains.cc
+    src/joint_estimate.cc
     src/joint_models.cc
     src/marker_capture.cc
     src/marker_capture_reader.cc

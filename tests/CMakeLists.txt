@@ -12,6 +12,7 @@ humsynth_add_test(synth_test
     synth/c3d_test.cc
     synth/dual_quaternion_test.cc
     synth/error_metric_test.cc
+    synth/joint_estimate_test.cc
     synth/joint_models_test.cc
     synth/marker_set_test.cc
     synth/performer_test.cc

@@ -1,0 +1,85 @@
+#include <gtest/gtest.h>
+#include <humsynth/synth/error_metric.h>
+#include <humsynth/synth/joint_estimate.h>
+#include <humsynth/synth/performer.h>
+
+#include <cmath>
+
+#include "support/test_support.h"
+
+namespace humsynth::synth {
+namespace {
+
+double AxisAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized()))));
+}
+
+// Distance from point p to the line through c along g.
+double LineDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& g) {
+  return (p - c).cross(g.normalized()).norm();
+}
+
+TEST(JointEstimate, ExactOnNoiseFreeMotion) {
+  PerformerOptions options;
+  options.motion = PerformerMotion::kRom;
+  options.frames = 600;
+  const Performer p = GeneratePerformer(options);
+  for (const SkeletonJoint& truth : p.truth.joints) {
+    if (truth.type == JointType::kRigid) continue;
+    const JointMotion motion = RelativeJointMotion(p.true_segments, truth.parent, truth.child);
+    ASSERT_EQ(motion.relative.size(), 600u);
+    const JointEstimate e = EstimateJoint(truth.name, truth.type, motion);
+    // Exact data satisfy the linear equations exactly: what is left is rounding amplified by
+    // the conditioning of 3x3 normal equations (motions of ~1 rad): ~1e-12 m.
+    switch (truth.type) {
+      case JointType::kSpherical:
+        EXPECT_LE((e.joint.center - truth.center).norm(), 1e-9) << truth.name;
+        EXPECT_GT(e.gimbal_margin_rad, 0.1) << truth.name;
+        break;
+      case JointType::kUniversal:
+        EXPECT_LE((e.joint.center - truth.center).norm(), 1e-9) << truth.name;
+        // The null vector of a 9x9 normal matrix: the conditioning (eigenvalue gap ~1e-2 of
+        // the largest for ±0.4 rad of axial rotation) amplifies rounding to ~1e-12 rad.
+        EXPECT_LE(AxisAngle(e.joint.axes[0], truth.axes[0]), 1e-9) << truth.name;
+        EXPECT_LE(AxisAngle(e.joint.axes[1], truth.axes[1]), 1e-9) << truth.name;
+        break;
+      case JointType::kRevolute:
+        EXPECT_LE(AxisAngle(e.joint.axes[0], truth.axes[0]), 1e-9) << truth.name;
+        EXPECT_LE(LineDistance(truth.center, e.joint.center, e.joint.axes[0]), 1e-9) << truth.name;
+        break;
+      case JointType::kRigid:
+        break;
+    }
+    // The angles reproduce the relative motions.
+    e.joint.Validate(1e-9);
+    const int dof = e.joint.dof();
+    for (std::size_t i = 0; i < motion.relative.size(); i += 37) {
+      const DualQuaterniond model = e.joint.displacement(&e.angles[i * dof]);
+      EXPECT_LE(RotationError(model, motion.relative[i]), 1e-6) << truth.name << " sample " << i;
+      EXPECT_LE(PositionError(model, motion.relative[i], truth.center), 1e-6) << truth.name;
+    }
+  }
+}
+
+TEST(JointEstimate, AnglesAreContinuous) {
+  PerformerOptions options;
+  options.motion = PerformerMotion::kDance;
+  options.frames = 600;
+  const Performer p = GeneratePerformer(options);
+  for (const SkeletonJoint& truth : p.truth.joints) {
+    if (truth.type == JointType::kRigid) continue;
+    const JointEstimate e = EstimateJoint(
+        truth.name, truth.type, RelativeJointMotion(p.true_segments, truth.parent, truth.child));
+    const int dof = e.joint.dof();
+    for (std::size_t i = 1; i < e.angles.size() / dof; ++i) {
+      for (int k = 0; k < dof; ++k) {
+        // At 120 Hz no joint turns 0.5 rad in one frame; a 2π jump would show here.
+        ASSERT_LT(std::abs(e.angles[i * dof + k] - e.angles[(i - 1) * dof + k]), 0.5)
+            << truth.name << " hinge " << k << " sample " << i;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace humsynth::synth
