@@ -10,8 +10,10 @@
 namespace humsynth::synth {
 namespace {
 
+// The angle between two lines through the origin; atan2 keeps small angles exact where acos of a
+// dot product near 1 cannot resolve below sqrt(eps) ≈ 1.5e-8.
 double AxisAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized()))));
+  return std::atan2(a.cross(b).norm(), std::abs(a.dot(b)));
 }
 
 // Distance from point p to the line through c along g.
