@@ -294,8 +294,8 @@ TEST(BvhMapping, RejectsBadMappingFilesNamingTheFile) {
     const char* says;
   };
   for (const Case& c : {
-           Case{R"({"format": "humsynth.bvhmap/1", "segments": {)", "byte 46"}
-           // the text is 46 bytes: JSON ends mid-object,
+           Case{R"({"format": "humsynth.bvhmap/1", "segments": {)",
+                "byte 46"},  // 46 bytes: the JSON ends mid-object
            Case{R"({"format": "humsynth.bvhmap/2", "segments": {}})", "humsynth.bvhmap/1"},
            Case{R"({"segments": {}})", "\"format\""},
            Case{R"({"format": "humsynth.bvhmap/1", "segments": {"pelvis": 3}})",
