@@ -9,3 +9,4 @@ endfunction()
 
 humsynth_add_benchmark(kinematics_bench SOURCES kinematics_bench.cc LIBS humsynth::synth)
 humsynth_add_benchmark(segment_frames_bench SOURCES segment_frames_bench.cc LIBS humsynth::synth)
+humsynth_add_benchmark(trc_bench SOURCES trc_bench.cc LIBS humsynth::synth)
