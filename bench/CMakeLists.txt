@@ -8,3 +8,4 @@ function(humsynth_add_benchmark name)
 endfunction()
 
 humsynth_add_benchmark(kinematics_bench SOURCES kinematics_bench.cc LIBS humsynth::synth)
+humsynth_add_benchmark(c3d_bench SOURCES c3d_bench.cc LIBS humsynth::synth)
