@@ -484,6 +484,11 @@ TEST(C3dReader, SkipsInterleavedAnalogSamples) {
     const MarkerCapture header_only = ParseC3d(b, "analog.c3d");
     EXPECT_THAT(header_only.notes, ::testing::Contains(HasSubstr("header word 3 says 6")));
     EXPECT_TRUE(SameSample(header_only.position(15, 3), expected.position(15, 3), 0.0));
+    // Analog words declared in the header with no ANALOG group at all (renamed away here).
+    b[analog_group + 5] = 'X';
+    const MarkerCapture no_group = ParseC3d(b, "analog.c3d");
+    EXPECT_THAT(no_group.notes, ::testing::Contains(HasSubstr("there is no ANALOG group")));
+    EXPECT_TRUE(SameSample(no_group.position(15, 3), expected.position(15, 3), 0.0));
   }
 }
 
