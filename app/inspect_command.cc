@@ -33,6 +33,8 @@ const char* TypeName(synth::PointType type) {
       return "scalar";
     case synth::PointType::kReaction:
       return "reaction";
+    case synth::PointType::kModeled:
+      return "modeled";
   }
   return "marker";
 }

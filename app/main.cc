@@ -6,11 +6,21 @@
 #include <exception>
 #include <iostream>
 
+#include "generate_command.h"
+#include "inspect_command.h"
 #include "self_check.h"
 
 #ifndef HUMSYNTH_VERSION
 #error "HUMSYNTH_VERSION must be defined by the build"
 #endif
+
+namespace {
+
+// Exit statuses (DESIGN.md): 0 success, 2 bad input or usage, 1 anything else.
+constexpr int kBadInput = 2;
+constexpr int kFailure = 1;
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"humsynth: turn motion capture of a person into a humanoid MuJoCo can run"};
@@ -20,23 +30,64 @@ int main(int argc, char** argv) {
   CLI::App* self_check = app.add_subcommand(
       "self-check", "compose the paper's joints as dual quaternions and check them against MuJoCo");
 
+  humsynth::app::InspectOptions inspect;
+  CLI::App* inspect_cmd = app.add_subcommand(
+      "inspect", "what a capture file holds: format, frames, rate, labels, gaps");
+  inspect_cmd->add_option("capture", inspect.capture, "a .c3d, .trc or .bvh file")->required();
+  inspect_cmd->add_flag("--json", inspect.json, "print a JSON object instead of text");
+  inspect_cmd
+      ->add_option("--frame", inspect.frame,
+                   "with --json: the frame (from 0) whose marker positions are listed")
+      ->check(CLI::NonNegativeNumber);
+
+  humsynth::synth::PerformerOptions generate;
+  std::string generate_dir;
+  std::string motion = "walk";
+  CLI::App* generate_cmd = app.add_subcommand(
+      "generate",
+      "write a synthetic performer with a known skeleton (C3D, TRC, marker set, truth)");
+  generate_cmd->add_option("--motion", motion, "walk, arms, legs, wander, dance or rom")
+      ->capture_default_str();
+  generate_cmd->add_option("--noise", generate.noise_mm, "marker noise, mm (standard deviation)")
+      ->capture_default_str();
+  generate_cmd
+      ->add_option("--sta", generate.sta_mm_per_rad,
+                   "soft-tissue artefact, mm per radian of the joint above each segment")
+      ->capture_default_str();
+  generate_cmd->add_option("--gaps", generate.gaps, "fraction of marker samples missing, in runs")
+      ->capture_default_str();
+  generate_cmd->add_option("--frames", generate.frames, "number of frames")->capture_default_str();
+  generate_cmd->add_option("--rate", generate.rate_hz, "frame rate, Hz")->capture_default_str();
+  generate_cmd->add_option("--seed", generate.seed, "random seed: same seed, same performer")
+      ->capture_default_str();
+  generate_cmd->add_option("-o,--output", generate_dir, "output folder")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // CLI11 returns 0 for --help/--version and its own code for usage errors; usage errors are 2.
     const int status = app.exit(e);
-    return status == 0 ? 0 : 2;
+    return status == 0 ? 0 : kBadInput;
   }
 
   try {
     if (self_check->parsed()) return humsynth::app::RunSelfCheck(std::cout);
+    if (inspect_cmd->parsed()) {
+      humsynth::app::RunInspect(inspect, std::cout);
+      return 0;
+    }
+    if (generate_cmd->parsed()) {
+      generate.motion = humsynth::synth::ParsePerformerMotion(motion, "--motion");
+      humsynth::app::RunGenerate(generate, generate_dir, std::cout);
+      return 0;
+    }
     std::cout << app.help();
     return 0;
   } catch (const humsynth::InputError& e) {
     std::cerr << "humsynth: " << e.what() << "\n";
-    return 2;
+    return kBadInput;
   } catch (const std::exception& e) {
     std::cerr << "humsynth: " << e.what() << "\n";
-    return 1;
+    return kFailure;
   }
 }

@@ -13,7 +13,11 @@ MarkerCapture ReadMarkerCapture(const std::string& path) {
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension == ".c3d") return ReadC3d(path);
+  if (extension == ".c3d") {
+    MarkerCapture capture = ReadC3d(path);
+    MarkPlugInGaitModeledPoints(capture);
+    return capture;
+  }
   if (extension == ".trc") return ReadTrc(path);
   throw InputError(path + ": unknown capture format '" + extension +
                    "' (humsynth reads .c3d and .trc markers, and .bvh joints)");

@@ -75,7 +75,7 @@ MarkerSet PluginGaitMarkerSet() {
 MarkerSet CmuMarkerSet() {
   return WithSides("cmu",
                    {{"pelvis", {"LFWT", "RFWT", "LBWT", "RBWT"}},
-                    {"thorax", {"C7", "T10", "CLAV", "STRN", "RBAK"}},
+                    {"thorax", {"C7", "T10", "CLAV", "STRN", "RBAC"}},
                     {"head", {"LFHD", "RFHD", "LBHD", "RBHD"}}},
                    {{"upper_arm", {"SHO", "UPA", "ELB"}},
                     {"forearm", {"ELB", "FRM", "WRA", "WRB"}},
@@ -151,10 +151,21 @@ std::string MarkerSetToJson(const MarkerSet& set) {
 
 double MarkerSetCoverage(const MarkerSet& set, const MarkerCapture& capture) {
   const std::vector<std::string> labels = set.allLabels();
-  if (labels.empty()) return 0.0;
+  int named = 0;  // the capture's labelled markers; "*12"-style unlabelled points count for none
+  for (std::size_t i = 0; i < capture.labels.size(); ++i) {
+    const std::string_view label = MarkerLabel(capture.labels[i]);
+    named += capture.types[i] == PointType::kMarker && !label.empty() && label.front() != '*';
+  }
   int present = 0;
   for (const std::string& label : labels) present += capture.markerIndex(label) >= 0;
-  return static_cast<double>(present) / static_cast<double>(labels.size());
+  if (present == 0) return 0.0;
+  // F1 of recall (the set's labels found) and precision (the capture's markers explained): a
+  // full-body set on a lower-body capture, or a set on a capture with extra props, still wins
+  // over a set that explains less of what is there.
+  const double recall = static_cast<double>(present) / static_cast<double>(labels.size());
+  const double precision =
+      static_cast<double>(present) / static_cast<double>(std::max(named, present));
+  return 2 * recall * precision / (recall + precision);
 }
 
 MarkerSet ChooseMarkerSet(const std::string& choice, const MarkerCapture& capture) {
@@ -173,10 +184,10 @@ MarkerSet ChooseMarkerSet(const std::string& choice, const MarkerCapture& captur
   }
   std::sort(scored.begin(), scored.end(),
             [](const auto& a, const auto& b) { return a.first > b.first; });
-  if (scored[0].first >= 0.6 && scored[0].first - scored[1].first >= 0.1) return scored[0].second;
+  if (scored[0].first >= 0.5 && scored[0].first - scored[1].first >= 0.1) return scored[0].second;
   char detail[160];
-  std::snprintf(detail, sizeof detail, "%s %.0f %%, %s %.0f %%", scored[0].second.name.c_str(),
-                100 * scored[0].first, scored[1].second.name.c_str(), 100 * scored[1].first);
+  std::snprintf(detail, sizeof detail, "%s scores %.2f, %s %.2f", scored[0].second.name.c_str(),
+                scored[0].first, scored[1].second.name.c_str(), scored[1].first);
   throw InputError(capture.path + ": the marker labels match no built-in marker set clearly (" +
                    detail +
                    " of their labels present); pass --markerset plug-in-gait, cmu or "

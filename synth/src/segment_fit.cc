@@ -125,18 +125,31 @@ RigidFit FitRigidMotion(const std::vector<Eigen::Vector3d>& a,
   return Fit(a.data(), b.data(), static_cast<int>(a.size()), 1e-9);
 }
 
+namespace {
+SegmentFrames FitClusters(const MarkerCapture& capture, const MarkerSet& set,
+                          const SegmentFitOptions& options, std::vector<std::string> messages);
+}  // namespace
+
 SegmentFrames FitSegmentFrames(const MarkerCapture& capture, const MarkerSet& set,
                                const SegmentFitOptions& options) {
   internal::Completion completion = internal::CompleteTwoMarkerSegments(capture, set, options);
   if (completion.changed) {
-    SegmentFrames out = FitSegmentFrames(completion.capture, completion.set, options);
+    SegmentFrames out =
+        FitClusters(completion.capture, completion.set, options, std::move(completion.messages));
     out.source = capture.path;
-    out.messages.insert(out.messages.begin(), completion.messages.begin(),
-                        completion.messages.end());
     return out;
   }
+  return FitClusters(capture, set, options, std::move(completion.messages));
+}
+
+namespace {
+
+// The fit itself, for a marker set whose two-marker segments were already completed (or could
+// not be); `messages` are what the completion said.
+SegmentFrames FitClusters(const MarkerCapture& capture, const MarkerSet& set,
+                          const SegmentFitOptions& options, std::vector<std::string> messages) {
   SegmentFrames out;
-  out.messages = std::move(completion.messages);
+  out.messages = std::move(messages);
   out.source = capture.path;
   out.rate_hz = capture.rate_hz;
   out.frame_count = capture.frameCount();
@@ -167,6 +180,11 @@ SegmentFrames FitSegmentFrames(const MarkerCapture& capture, const MarkerSet& se
         cluster.labels.push_back(label);
       }
     }
+    if (cluster.points.empty()) {
+      out.messages.push_back(segment.name + ": none of its markers (" + Join(absent) +
+                             ") in the file: not tracked");
+      continue;
+    }
     if (!absent.empty()) {
       out.messages.push_back(segment.name + ": marker" + (absent.size() > 1 ? "s " : " ") +
                              Join(absent) + " not in the file");
@@ -180,21 +198,34 @@ SegmentFrames FitSegmentFrames(const MarkerCapture& capture, const MarkerSet& se
     clusters.push_back(std::move(cluster));
   }
 
-  // A segment can be fitted in a frame when ≥ 3 of its markers are visible there; the reference
-  // frame needs every cluster fittable from its own visible markers.
-  auto countVisible = [&](const Cluster& c, int frame) {
+  // A segment can be fitted in a frame when ≥ 3 of its markers are visible there and they are not
+  // on a line (the spread test of Fit); the reference frame needs every cluster fittable.
+  auto fittable = [&](const Cluster& c, int frame) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
     int n = 0;
-    for (int p : c.points) n += visible(frame, p);
-    return n;
+    for (int p : c.points) {
+      if (!visible(frame, p)) continue;
+      const Eigen::Vector3d& x = at(frame, p);
+      sum += x;
+      outer += x * x.transpose();
+      ++n;
+    }
+    if (n < 3) return false;
+    const Eigen::Vector3d mean = sum / n;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread;
+    spread.computeDirect(outer / n - mean * mean.transpose(), Eigen::EigenvaluesOnly);
+    return spread.eigenvalues()[1] >= options.min_spread_m * options.min_spread_m;
   };
   std::vector<Cluster> kept;
   for (Cluster& c : clusters) {
     bool any = false;
-    for (int f = 0; f < frames && !any; ++f) any = countVisible(c, f) >= 3;
+    for (int f = 0; f < frames && !any; ++f) any = fittable(c, f);
     if (any) {
       kept.push_back(std::move(c));
     } else {
-      out.messages.push_back(c.segment + ": never 3 markers visible in one frame: not tracked");
+      out.messages.push_back(c.segment +
+                             ": never 3 markers visible off a line in one frame: not tracked");
     }
   }
   clusters = std::move(kept);
@@ -211,17 +242,17 @@ SegmentFrames FitSegmentFrames(const MarkerCapture& capture, const MarkerSet& se
                        " is outside the capture's frames 0.." + std::to_string(frames - 1));
     }
     for (const Cluster& c : clusters) {
-      if (countVisible(c, reference) < 3) {
+      if (!fittable(c, reference)) {
         throw InputError(capture.path + ": frame " + std::to_string(reference) + ": segment " +
                          c.segment +
-                         " has fewer than 3 visible markers there, so it cannot be "
+                         " has fewer than 3 visible markers off a line there, so it cannot be "
                          "the reference frame");
       }
     }
   } else {
     for (int f = 0; f < frames && reference < 0; ++f) {
       bool all = true;
-      for (const Cluster& c : clusters) all = all && countVisible(c, f) >= 3;
+      for (const Cluster& c : clusters) all = all && fittable(c, f);
       if (all) reference = f;
     }
     if (reference < 0) {
@@ -229,13 +260,13 @@ SegmentFrames FitSegmentFrames(const MarkerCapture& capture, const MarkerSet& se
       int best = -1, best_count = -1;
       for (int f = 0; f < frames; ++f) {
         int n = 0;
-        for (const Cluster& c : clusters) n += countVisible(c, f) >= 3;
+        for (const Cluster& c : clusters) n += fittable(c, f);
         if (n > best_count) best = f, best_count = n;
       }
       reference = best;
       std::vector<Cluster> seen;
       for (Cluster& c : clusters) {
-        if (countVisible(c, reference) >= 3) {
+        if (fittable(c, reference)) {
           seen.push_back(std::move(c));
         } else {
           out.messages.push_back(c.segment + ": not visible at reference frame " +
@@ -330,5 +361,7 @@ SegmentFrames FitSegmentFrames(const MarkerCapture& capture, const MarkerSet& se
   }
   return out;
 }
+
+}  // namespace
 
 }  // namespace humsynth::synth

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace {
@@ -55,6 +56,63 @@ TEST(Cli, HelpListsTheCommands) {
   const CommandResult run = RunHumsynth("--help");
   EXPECT_EQ(run.status, 0);
   EXPECT_THAT(run.output, HasSubstr("self-check"));
+}
+
+}  // namespace
+
+namespace {
+
+std::string TempDir(const std::string& name) {
+  const std::string dir = "/tmp/humsynth_cli_test_" + name;
+  EXPECT_EQ(std::system(("rm -rf " + dir).c_str()), 0);
+  return dir;
+}
+
+TEST(Cli, GenerateThenInspect) {
+  const std::string dir = TempDir("generate");
+  const CommandResult gen =
+      RunHumsynth("generate --motion arms --frames 50 --noise 0.5 --seed 7 -o " + dir);
+  ASSERT_EQ(gen.status, 0) << gen.output;
+  for (const char* file :
+       {"capture.c3d", "capture.trc", "markerset.json", "truth.json", "truth_trajectory.csv"}) {
+    EXPECT_EQ(std::system(("test -s " + dir + "/" + file).c_str()), 0) << file;
+  }
+  const CommandResult text = RunHumsynth("inspect " + dir + "/capture.c3d");
+  EXPECT_EQ(text.status, 0);
+  EXPECT_THAT(text.output, HasSubstr("frames      50"));
+  EXPECT_THAT(text.output, HasSubstr("60 markers"));
+  const CommandResult json = RunHumsynth("inspect --json --frame 2 " + dir + "/capture.trc");
+  EXPECT_EQ(json.status, 0);
+  EXPECT_THAT(json.output, HasSubstr("\"frames\": 50"));
+  EXPECT_THAT(json.output, HasSubstr("\"rate_hz\": 120.0"));
+  EXPECT_THAT(json.output, HasSubstr("\"positions\""));
+  EXPECT_THAT(json.output, HasSubstr("\"pelvis_1\": ["));
+}
+
+TEST(Cli, BadInputExitsWithTwoAndNamesTheFile) {
+  const std::string dir = TempDir("bad");
+  ASSERT_EQ(
+      std::system(
+          ("mkdir -p " + dir + " && printf 'not a c3d file at all' > " + dir + "/x.c3d").c_str()),
+      0);
+  const CommandResult bad = RunHumsynth("inspect " + dir + "/x.c3d");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_THAT(bad.output, HasSubstr(dir + "/x.c3d"));
+  const CommandResult missing = RunHumsynth("inspect " + dir + "/absent.trc");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_THAT(missing.output, HasSubstr("absent.trc"));
+  const CommandResult unknown = RunHumsynth("inspect " + dir + "/x.xyz");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_THAT(unknown.output, HasSubstr("unknown capture format"));
+  const CommandResult motion = RunHumsynth("generate --motion jog -o " + dir + "/g");
+  EXPECT_EQ(motion.status, 2);
+  EXPECT_THAT(motion.output, HasSubstr("unknown motion 'jog'"));
+  const CommandResult frame = RunHumsynth("generate --frames 20 -o " + dir + "/g");
+  ASSERT_EQ(frame.status, 0);
+  const CommandResult out_of_range =
+      RunHumsynth("inspect --json --frame 20 " + dir + "/g/capture.c3d");
+  EXPECT_EQ(out_of_range.status, 2);
+  EXPECT_THAT(out_of_range.output, HasSubstr("--frame 20"));
 }
 
 }  // namespace

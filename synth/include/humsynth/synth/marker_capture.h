@@ -11,8 +11,10 @@
 namespace humsynth::synth {
 
 /// What a stored 3D point is. C3D files from Vicon Plug-in Gait store model outputs (angles,
-/// forces, moments, powers) as points too (listed in POINT:ANGLES, …); they are never markers.
-enum class PointType { kMarker, kAngle, kForce, kMoment, kPower, kScalar, kReaction };
+/// forces, moments, powers, listed in POINT:ANGLES, …) and modelled segment points (PELO, LFEA,
+/// CentreOfMass, …) as points too; they are never markers.
+enum class PointType { kMarker, kAngle, kForce, kMoment, kPower, kScalar, kReaction, kModeled };
+
 
 /// Marker trajectories in metres, in the file's own axes (conversion to the Z-up world happens in
 /// segment framing). Missing samples are NaN in all three coordinates.
@@ -52,6 +54,10 @@ struct MarkerCapture {
 
 /// `label` without a `Subject:` prefix (everything up to the last ':'), as marker sets name it.
 std::string_view MarkerLabel(std::string_view label);
+
+/// Marks Plug-in Gait's modelled points that no parameter lists (the segment origin and axis
+/// points `<L|R>?<segment><O|A|L|P>` such as PELO, LFEA, HEDP, and CentreOfMass*) as kModeled.
+void MarkPlugInGaitModeledPoints(MarkerCapture& capture);
 
 /// Reads a marker capture, choosing the reader by the file's extension (.c3d, .trc; any case).
 /// Throws InputError naming the file for unknown extensions and for malformed content.

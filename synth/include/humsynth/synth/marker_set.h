@@ -37,13 +37,14 @@ MarkerSet ReadMarkerSet(const std::string& path);
 /// The marker-set file text of `set`.
 std::string MarkerSetToJson(const MarkerSet& set);
 
-/// How well `set` matches `capture`: the fraction of its labels present as markers.
+/// How well `set` matches `capture`, 0 to 1: the F1 score of the fraction of the set's labels
+/// present as markers and the fraction of the capture's labelled markers the set names.
 double MarkerSetCoverage(const MarkerSet& set, const MarkerCapture& capture);
 
 /// `choice` is a built-in name, a file path, or empty for automatic: a `markerset.json` beside
-/// the capture if there is one, else the built-in that clearly matches the labels (at least 60 %
-/// of its labels present and 10 points ahead of the next). Throws InputError saying what to pass
-/// when nothing matches clearly.
+/// the capture if there is one, else the built-in that clearly matches the labels (coverage at
+/// least 0.5 and 0.1 ahead of the next). Throws InputError saying what to pass when nothing
+/// matches clearly.
 MarkerSet ChooseMarkerSet(const std::string& choice, const MarkerCapture& capture);
 
 }  // namespace humsynth::synth
