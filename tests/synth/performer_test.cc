@@ -1,9 +1,15 @@
 #include <gtest/gtest.h>
+#include <humsynth/synth/c3d.h>
 #include <humsynth/synth/error_metric.h>
 #include <humsynth/synth/input_error.h>
+#include <humsynth/synth/marker_set.h>
 #include <humsynth/synth/performer.h>
+#include <humsynth/synth/segment_fit.h>
+#include <humsynth/synth/skeleton.h>
+#include <humsynth/synth/trc.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "support/test_support.h"
 
@@ -154,6 +160,54 @@ TEST(Performer, NoiseArtefactAndGapsAsAsked) {
     }
   }
   EXPECT_NEAR(missing / double(600 * gappy.markers.pointCount()), 0.2, 0.005);
+}
+
+TEST(Performer, FilesReadBackToTheGeneratorsPositions) {
+  PerformerOptions o = Short(PerformerMotion::kWander, 200);
+  o.gaps = 0.1;
+  const Performer p = GeneratePerformer(o);
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "humsynth_performer_files").string();
+  std::filesystem::remove_all(dir);
+  WritePerformer(p, dir);
+  const MarkerCapture c3d = ReadC3d(dir + "/capture.c3d");
+  MarkerCapture trc = ReadTrc(dir + "/capture.trc");
+  ASSERT_EQ(c3d.frameCount(), 200);
+  ASSERT_EQ(trc.frameCount(), 200);
+  EXPECT_EQ(c3d.labels, p.markers.labels);
+  EXPECT_EQ(trc.labels, p.markers.labels);
+  EXPECT_EQ(trc.up_axis, 'y');
+  const Eigen::Matrix3d trc_to_world = UpAxisRotation('y');
+  for (std::size_t i = 0; i < p.markers.positions.size(); ++i) {
+    const Eigen::Vector3d& truth = p.markers.positions[i];
+    if (truth.hasNaN()) {
+      EXPECT_TRUE(c3d.positions[i].hasNaN());
+      EXPECT_TRUE(trc.positions[i].hasNaN());
+      continue;
+    }
+    // C3D float storage in mm: float32 keeps 24 bits, so |x|·2⁻²⁴ per coordinate (under 0.2 µm
+    // within 3 m of the origin). TRC writes mm with 6 decimals: half a nanometre per coordinate.
+    const double c3d_tol = std::sqrt(3.0) * truth.cwiseAbs().maxCoeff() * std::ldexp(1.0, -24);
+    ASSERT_LE((c3d.positions[i] - truth).norm(), c3d_tol) << i;
+    ASSERT_LE((trc_to_world * trc.positions[i] - truth).norm(), std::sqrt(3.0) * 0.5e-9 + 1e-15)
+        << i;
+  }
+  // The marker set and the truth come back too, and fitting the read-back file gives the truth's
+  // segment motion to the files' precision (float32 in mm over cluster sizes of ~0.1 m: 1e-5 rad).
+  const MarkerSet set = ReadMarkerSet(dir + "/markerset.json");
+  EXPECT_EQ(set.segments, p.marker_set.segments);
+  EXPECT_EQ(ReadSkeleton(dir + "/truth.json").joints.size(), p.truth.joints.size());
+  const SegmentFrames fitted = FitSegmentFrames(c3d, set);
+  for (const SegmentTrack& truth : p.true_segments.segments) {
+    const SegmentTrack* fit = fitted.find(truth.name);
+    ASSERT_NE(fit, nullptr);
+    for (int f = 0; f < 200; ++f) {
+      if (!fit->tracked[f]) continue;
+      ASSERT_LE(RotationError(fit->pose[f], truth.pose[f]), 1e-5) << truth.name << " " << f;
+      ASSERT_LE(PositionError(fit->pose[f], truth.pose[f]), 1e-6) << truth.name << " " << f;
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Performer, OptionsAreValidated) {
