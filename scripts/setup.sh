@@ -2,7 +2,7 @@
 # One command from a fresh Debian 12 machine to a working humsynth: installs the missing Debian
 # packages (apt-get update first), configures and builds with a CMake preset, then runs a job:
 #
-#   bash scripts/setup.sh demo    the main job: humsynth --version and humsynth self-check
+#   bash scripts/setup.sh demo    the main job: humsynth --version, self-check, generate, inspect
 #   bash scripts/setup.sh test    the whole test suite (ctest)
 #   bash scripts/setup.sh build   install and build only
 #
@@ -57,6 +57,8 @@ case "$job" in
   demo)
     "$humsynth" --version
     "$humsynth" self-check
+    "$humsynth" generate --motion walk --noise 1 --gaps 0.02 -o build/demo
+    "$humsynth" inspect build/demo/capture.c3d
     ;;
   test)
     ctest --preset "$preset" --parallel "$(nproc)"
