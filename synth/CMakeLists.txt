@@ -24,6 +24,7 @@ humsynth_add_library(synth
     src/example_chains.cc
     src/joint_estimate.cc
     src/joint_models.cc
+    src/joint_synthesis.cc
     src/marker_capture.cc
     src/marker_capture_reader.cc
     src/marker_set.cc
@@ -36,5 +37,5 @@ humsynth_add_library(synth
     src/segment_frames.cc
     src/trc.cc
   PUBLIC_LIBS Eigen3::Eigen
-  PRIVATE_LIBS nlohmann_json::nlohmann_json
+  PRIVATE_LIBS nlohmann_json::nlohmann_json Ceres::ceres
 )

@@ -1,0 +1,66 @@
+#pragma once
+
+/// One joint's design equations (the paper's Eq. (7)–(9)) solved by Levenberg–Marquardt with
+/// Ceres: the structure (centre, axes) as one parameter block and each frame's angles as their
+/// own block, so the Schur complement eliminates the angles and the cost grows linearly with the
+/// frames.
+
+#include <humsynth/synth/joint_estimate.h>
+#include <humsynth/synth/skeleton.h>
+
+#include <string>
+#include <vector>
+
+namespace humsynth::synth {
+
+struct JointSynthesisOptions {
+  /// 0 keeps the paper's metric: the 8 coefficients of J(θ) − X, unweighted. A length L > 0
+  /// divides the dual (translation) part by L, so a displacement of L metres weighs like a turn
+  /// of about one radian: the balance the paper notes its metric lacks.
+  double translation_scale_m = 0.0;
+  /// Express the motions about a point at the joint (the midpoint of the two segments'
+  /// reference origins) instead of the world origin, so the metric does not depend on where the
+  /// laboratory's origin is (the paper's metric is not bi-invariant).
+  bool local_origin = true;
+  /// "none", "huber" or "cauchy": a robust loss so frames with skin artefact or bad fits don't
+  /// drag the structure; `loss_scale` is the residual norm where it starts to act.
+  std::string loss = "none";
+  double loss_scale = 0.01;
+  int max_iterations = 100;
+
+  /// Throws InputError naming the bad option.
+  void Validate() const;
+};
+
+/// What the solver did, like Ceres' Summary (data, not an exception).
+struct JointSolveReport {
+  bool converged = false;
+  int iterations = 0;
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  double seconds = 0.0;
+  std::string message;
+};
+
+struct JointSolution {
+  Joint joint;                 ///< world frame at the reference configuration
+  std::vector<int> frames;     ///< capture frame of each sample
+  std::vector<double> angles;  ///< sample-major, joint.dof() per sample, continuous
+  JointErrors errors;          ///< over the samples, with position at the child segment's origin
+  std::vector<HingeRange> ranges;
+  JointSolveReport report;
+  double gimbal_margin_rad = 0.0;  ///< S joints: 90° minus the largest |θ2| seen
+};
+
+/// Solves joint `name` of `type` from its segments' relative motion, starting from `initial`
+/// (EstimateJoint). A rigid joint returns at once with its errors measured.
+JointSolution SolveJoint(const std::string& name, JointType type, const JointMotion& motion,
+                         const JointEstimate& initial, const JointSynthesisOptions& options = {});
+
+/// The three errors of a joint model against its data, sample by sample, summarised; position
+/// errors are measured at `point` (world, reference configuration).
+JointErrors MeasureJointErrors(const Joint& joint, const std::vector<double>& angles,
+                               const std::vector<DualQuaterniond>& relative,
+                               const Eigen::Vector3d& point);
+
+}  // namespace humsynth::synth

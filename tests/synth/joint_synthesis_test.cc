@@ -1,0 +1,94 @@
+#include <gtest/gtest.h>
+#include <humsynth/synth/error_metric.h>
+#include <humsynth/synth/joint_synthesis.h>
+#include <humsynth/synth/performer.h>
+#include <humsynth/synth/segment_fit.h>
+
+#include <cmath>
+
+#include "support/test_support.h"
+
+namespace humsynth::synth {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+double AxisAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), std::abs(a.dot(b)));
+}
+
+double LineDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& g) {
+  return (p - c).cross(g.normalized()).norm();
+}
+
+JointSolution Solve(const SkeletonJoint& truth, const SegmentFrames& frames,
+                    const JointSynthesisOptions& options = {}) {
+  const JointMotion motion = RelativeJointMotion(frames, truth.parent, truth.child);
+  return SolveJoint(truth.name, truth.type, motion, EstimateJoint(truth.name, truth.type, motion),
+                    options);
+}
+
+TEST(SolveJoint, NoiseFreeMotionGivesTheTruth) {
+  // The issue's bounds: S and T centres within 0.1 mm, axes within 0.01°, angles within 1e-6 rad.
+  PerformerOptions options;
+  options.motion = PerformerMotion::kRom;
+  options.frames = 400;
+  const Performer p = GeneratePerformer(options);
+  for (const SkeletonJoint& truth : p.truth.joints) {
+    if (truth.type == JointType::kRigid) continue;
+    SCOPED_TRACE(truth.name);
+    const JointSolution s = Solve(truth, p.true_segments);
+    EXPECT_TRUE(s.report.converged) << s.report.message;
+    if (truth.type == JointType::kRevolute) {
+      EXPECT_LE(LineDistance(truth.center, s.joint.center, s.joint.axes[0]), 1e-4);
+    } else {
+      EXPECT_LE((s.joint.center - truth.center).norm(), 1e-4);
+    }
+    if (truth.type != JointType::kSpherical) {
+      for (std::size_t k = 0; k < truth.axes.size(); ++k) {
+        EXPECT_LE(AxisAngle(s.joint.axes[k], truth.axes[k]), 0.01 * kDeg) << "axis " << k;
+      }
+    }
+    // Angles: the model reproduces every frame's true relative motion (for S the triad is a free
+    // choice, so compare motions, not numbers), and R/T angles equal the truth up to axis sign.
+    const int dof = s.joint.dof();
+    const auto& hinges = p.truth_trajectory.hinges;
+    for (std::size_t i = 0; i < s.frames.size(); ++i) {
+      const int f = s.frames[i];
+      if (truth.type != JointType::kSpherical) {
+        for (int k = 0; k < dof; ++k) {
+          const std::string hinge = truth.joint().hingeNames()[k];
+          const int column =
+              static_cast<int>(std::find(hinges.begin(), hinges.end(), hinge) - hinges.begin());
+          const double sign = s.joint.axes[k].dot(truth.axes[k]) < 0 ? -1.0 : 1.0;
+          ASSERT_NEAR(sign * s.angles[i * dof + k], p.truth_trajectory.angle(f, column), 1e-6)
+              << hinge << " frame " << f;
+        }
+      }
+    }
+    EXPECT_LE(s.errors.rotation_rad.max, 1e-6);
+    EXPECT_LE(s.errors.position_m.max, 1e-6);
+  }
+}
+
+TEST(SolveJoint, NoisyRangeOfMotionCentresWithinThreeMillimetres) {
+  // 1 mm marker noise, 1,200 frames of rom: the issue asks for S centres within 3 mm. (Its second
+  // bound, R and T axes within 1°, is not met yet: the noise of the one reference frame becomes a
+  // constant offset of each segment frame, 1.5–2.4° on the smallest clusters; see the issue note.)
+  PerformerOptions options;
+  options.motion = PerformerMotion::kRom;
+  options.frames = 1200;
+  options.noise_mm = 1.0;
+  const Performer p = GeneratePerformer(options);
+  const SegmentFrames frames = FitSegmentFrames(p.markers, p.marker_set);
+  for (const SkeletonJoint& truth : p.truth.joints) {
+    if (truth.type != JointType::kSpherical) continue;
+    SCOPED_TRACE(truth.name);
+    const JointSolution s = Solve(truth, frames);
+    EXPECT_TRUE(s.report.converged) << s.report.message;
+    EXPECT_LE((s.joint.center - truth.center).norm(), 3e-3);
+  }
+}
+
+}  // namespace
+}  // namespace humsynth::synth
