@@ -3,6 +3,8 @@
 #include <humsynth/synth/bvh.h>
 #include <humsynth/synth/input_error.h>
 #include <humsynth/synth/marker_capture.h>
+#include <humsynth/synth/marker_set.h>
+#include <humsynth/synth/segment_fit.h>
 
 #include <algorithm>
 #include <cctype>
@@ -119,6 +121,29 @@ void InspectMarkers(const InspectOptions& options, std::ostream& out) {
     out << line;
   }
   for (const std::string& note : c.notes) out << "  note: " << note << "\n";
+  if (!options.segments) return;
+
+  const synth::MarkerSet set = synth::ChooseMarkerSet(options.markerset, c);
+  synth::SegmentFitOptions fit;
+  if (!options.up.empty()) fit.up = options.up[0];
+  const synth::SegmentFrames frames_fit = synth::FitSegmentFrames(c, set, fit);
+  std::snprintf(line, sizeof line, "  segments    marker set '%s', reference frame %d\n",
+                set.name.c_str(), frames_fit.reference_frame);
+  out << line;
+  for (const synth::SegmentTrack& track : frames_fit.segments) {
+    double sum = 0.0;
+    for (int f = 0; f < frames_fit.frame_count; ++f) {
+      if (track.tracked[f]) sum += track.residual_m[f];
+    }
+    const int n = track.trackedCount();
+    std::snprintf(line, sizeof line,
+                  "    %-12s tracked %5.1f %%, mean fit residual %5.2f mm (%zu markers)\n",
+                  track.name.c_str(), 100.0 * n / std::max(frames_fit.frame_count, 1),
+                  n ? 1e3 * sum / n : 0.0, track.markers.size());
+    out << line;
+  }
+  for (const std::string& message : frames_fit.messages)
+    out << "  segment note: " << message << "\n";
 }
 
 void InspectBvh(const InspectOptions& options, std::ostream& out) {

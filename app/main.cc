@@ -39,6 +39,13 @@ int main(int argc, char** argv) {
       ->add_option("--frame", inspect.frame,
                    "with --json: the frame (from 0) whose marker positions are listed")
       ->check(CLI::NonNegativeNumber);
+  inspect_cmd->add_flag("--segments", inspect.segments,
+                        "also fit the segment frames and list the segments the markers track");
+  inspect_cmd->add_option("--markerset", inspect.markerset,
+                          "with --segments: plug-in-gait, cmu, another built-in name or a "
+                          "humsynth.markerset/1 file (default: automatic)");
+  inspect_cmd->add_option("--up", inspect.up, "with --segments: the capture's up axis")
+      ->check(CLI::IsMember({"x", "y", "z"}));
 
   humsynth::synth::PerformerOptions generate;
   std::string generate_dir;

@@ -89,6 +89,19 @@ TEST(Cli, GenerateThenInspect) {
   EXPECT_THAT(json.output, HasSubstr("\"pelvis_1\": ["));
 }
 
+TEST(Cli, InspectSegmentsUsesTheMarkerSetBesideTheCapture) {
+  const std::string dir = TempDir("segments");
+  ASSERT_EQ(RunHumsynth("generate --frames 30 --gaps 0.02 -o " + dir).status, 0);
+  const CommandResult run = RunHumsynth("inspect --segments " + dir + "/capture.trc");
+  EXPECT_EQ(run.status, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("marker set 'generated', reference frame 0"));
+  EXPECT_THAT(run.output, HasSubstr("foot_r       tracked"));
+  const CommandResult wrong =
+      RunHumsynth("inspect --segments --markerset cmu " + dir + "/capture.c3d");
+  EXPECT_EQ(wrong.status, 2);  // none of the CMU labels are in a generated capture
+  EXPECT_THAT(wrong.output, HasSubstr("no segment of marker set 'cmu' can be tracked"));
+}
+
 TEST(Cli, BadInputExitsWithTwoAndNamesTheFile) {
   const std::string dir = TempDir("bad");
   ASSERT_EQ(
