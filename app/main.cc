@@ -9,6 +9,7 @@
 #include "generate_command.h"
 #include "inspect_command.h"
 #include "self_check.h"
+#include "synth_command.h"
 
 #ifndef HUMSYNTH_VERSION
 #error "HUMSYNTH_VERSION must be defined by the build"
@@ -69,6 +70,38 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   generate_cmd->add_option("-o,--output", generate_dir, "output folder")->required();
 
+  humsynth::app::SynthOptions synth;
+  int reference_frame = -1;
+  CLI::App* synth_cmd = app.add_subcommand(
+      "synth", "synthesize the skeleton and joint trajectories of a capture (the paper's method)");
+  synth_cmd->add_option("capture", synth.capture.capture, "a .c3d, .trc or .bvh file")->required();
+  synth_cmd->add_option("--markerset", synth.capture.markerset,
+                        "plug-in-gait, cmu, another built-in name or a humsynth.markerset/1 file "
+                        "(default: markerset.json beside the capture, else automatic)");
+  synth_cmd->add_option("--bvh-map", synth.capture.bvh_map,
+                        "for BVH: a humsynth.bvhmap/1 file (default: the CMU joint names)");
+  synth_cmd
+      ->add_option("--up", synth.capture.up,
+                   "the capture's up axis (default: z for C3D, y "
+                   "for TRC and BVH)")
+      ->check(CLI::IsMember({"x", "y", "z"}));
+  synth_cmd
+      ->add_option("--reference-frame", reference_frame,
+                   "the reference configuration (default: the first frame in which every "
+                   "segment is tracked)")
+      ->check(CLI::NonNegativeNumber);
+  synth_cmd->add_option("--topology", synth.topology,
+                        "a humsynth.topology/1 file setting joint types (R, T, S, rigid)");
+  synth_cmd
+      ->add_option("--translation-scale", synth.joint.translation_scale_m,
+                   "weigh the translation part of the error by 1/L metres (0: the paper's "
+                   "metric)")
+      ->capture_default_str();
+  synth_cmd->add_option("--loss", synth.joint.loss, "none, huber or cauchy")->capture_default_str();
+  synth_cmd->add_option("--loss-scale", synth.joint.loss_scale, "where the robust loss starts")
+      ->capture_default_str();
+  synth_cmd->add_option("-o,--output", synth.output, "output folder")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -81,6 +114,11 @@ int main(int argc, char** argv) {
     if (self_check->parsed()) return humsynth::app::RunSelfCheck(std::cout);
     if (inspect_cmd->parsed()) {
       humsynth::app::RunInspect(inspect, std::cout);
+      return 0;
+    }
+    if (synth_cmd->parsed()) {
+      if (reference_frame >= 0) synth.capture.reference_frame = reference_frame;
+      humsynth::app::RunSynth(synth, std::cout, std::cerr);
       return 0;
     }
     if (generate_cmd->parsed()) {

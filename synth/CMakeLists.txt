@@ -32,6 +32,7 @@ humsynth_add_library(synth
     src/performer_files.cc
     src/segment_fit.cc
     src/skeleton.cc
+    src/skeleton_synthesis.cc
     src/trajectory.cc
     src/two_marker_segments.cc
     src/segment_frames.cc

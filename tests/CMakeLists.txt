@@ -19,6 +19,7 @@ humsynth_add_test(synth_test
     synth/performer_test.cc
     synth/segment_fit_test.cc
     synth/shared_segment_frames_test.cc
+    synth/skeleton_synthesis_test.cc
     synth/skeleton_test.cc
     synth/trc_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)

@@ -102,6 +102,28 @@ TEST(Cli, InspectSegmentsUsesTheMarkerSetBesideTheCapture) {
   EXPECT_THAT(wrong.output, HasSubstr("no segment of marker set 'cmu' can be tracked"));
 }
 
+TEST(Cli, SynthWritesTheDesignedFiles) {
+  const std::string dir = TempDir("synth");
+  ASSERT_EQ(RunHumsynth("generate --motion rom --frames 240 --noise 0.5 -o " + dir + "/in").status,
+            0);
+  const CommandResult run = RunHumsynth("synth " + dir + "/in/capture.trc -o " + dir + "/out");
+  ASSERT_EQ(run.status, 0) << run.output;
+  for (const char* joint :
+       {"neck", "shoulder_l", "elbow_r", "wrist_l", "hip_r", "knee_l", "ankle_r"}) {
+    EXPECT_THAT(run.output, HasSubstr(joint));
+  }
+  EXPECT_THAT(run.output, HasSubstr("14 joints, 27 hinges, 240 frames"));
+  for (const char* file : {"skeleton.json", "trajectory.csv", "segments.csv"}) {
+    EXPECT_EQ(std::system(("test -s " + dir + "/out/" + file).c_str()), 0) << file;
+  }
+  // trajectory.csv: a header and one row per capture frame.
+  EXPECT_EQ(std::system(("test $(wc -l < " + dir + "/out/trajectory.csv) -eq 241").c_str()), 0);
+  const CommandResult bad = RunHumsynth("synth " + dir + "/in/capture.trc --topology " + dir +
+                                        "/absent.json -o " + dir + "/out2");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_THAT(bad.output, HasSubstr("absent.json"));
+}
+
 TEST(Cli, BadInputExitsWithTwoAndNamesTheFile) {
   const std::string dir = TempDir("bad");
   ASSERT_EQ(

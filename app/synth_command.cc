@@ -1,0 +1,91 @@
+#include "synth_command.h"
+
+#include <humsynth/synth/bvh.h>
+#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/marker_capture.h>
+#include <humsynth/synth/marker_set.h>
+#include <humsynth/synth/segment_fit.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace humsynth::app {
+namespace {
+
+bool IsBvh(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e == ".bvh";
+}
+
+}  // namespace
+
+synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostream& log) {
+  synth::SegmentFrames frames;
+  if (IsBvh(options.capture)) {
+    const synth::BvhMotion motion = synth::ReadBvh(options.capture);
+    for (const std::string& note : motion.notes) log << "note: " << note << "\n";
+    const synth::BvhMapping mapping =
+        options.bvh_map.empty() ? synth::CmuBvhMapping() : synth::ReadBvhMapping(options.bvh_map);
+    const int reference = options.reference_frame.value_or(0);
+    if (reference < 0 || reference >= motion.frame_count) {
+      throw InputError(options.capture + ": --reference-frame " + std::to_string(reference) +
+                       " is outside the capture's frames 0.." +
+                       std::to_string(motion.frame_count - 1));
+    }
+    frames = synth::SegmentFramesFromBvh(motion, mapping, options.up.empty() ? 'y' : options.up[0],
+                                         reference);
+  } else {
+    const synth::MarkerCapture capture = synth::ReadMarkerCapture(options.capture);
+    for (const std::string& note : capture.notes) log << "note: " << note << "\n";
+    const synth::MarkerSet set = synth::ChooseMarkerSet(options.markerset, capture);
+    log << "marker set: " << set.name << "\n";
+    synth::SegmentFitOptions fit;
+    if (!options.up.empty()) fit.up = options.up[0];
+    fit.reference_frame = options.reference_frame;
+    frames = synth::FitSegmentFrames(capture, set, fit);
+  }
+  for (const std::string& message : frames.messages) log << "segments: " << message << "\n";
+  return frames;
+}
+
+void RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log) {
+  const synth::SegmentFrames frames = LoadSegmentFrames(options.capture, log);
+  synth::SynthesisOptions synthesis;
+  synthesis.joint = options.joint;
+  if (!options.topology.empty()) synthesis.topology = synth::ReadTopology(options.topology);
+  const synth::SynthesisResult result = synth::SynthesizeSkeleton(frames, synthesis);
+  for (const std::string& message : result.messages) log << "synthesis: " << message << "\n";
+
+  std::filesystem::create_directories(options.output);
+  const std::filesystem::path dir(options.output);
+  synth::WriteSkeleton((dir / "skeleton.json").string(), result.skeleton);
+  synth::WriteTrajectory((dir / "trajectory.csv").string(), result.trajectory);
+  synth::WriteSegmentFrames((dir / "segments.csv").string(), frames);
+
+  char line[256];
+  std::snprintf(line, sizeof line, "%-11s %-5s %-26s %9s %9s %9s %6s %8s\n", "joint", "type",
+                "centre [m]", "eps rms", "pos mm", "rot deg", "iters", "ms");
+  out << line;
+  for (std::size_t i = 0; i < result.skeleton.joints.size(); ++i) {
+    const synth::SkeletonJoint& j = result.skeleton.joints[i];
+    const synth::JointSolution& s = result.solutions[i];
+    std::snprintf(line, sizeof line, "%-11s %-5s (%7.3f %7.3f %7.3f) %9.5f %9.2f %9.2f %6d %8.1f\n",
+                  j.name.c_str(), std::string(synth::JointTypeName(j.type)).c_str(), j.center.x(),
+                  j.center.y(), j.center.z(), j.error->dq.rms, 1e3 * j.error->position_m.rms,
+                  j.error->rotation_rad.rms * 180.0 / M_PI, s.report.iterations,
+                  1e3 * s.report.seconds);
+    out << line;
+  }
+  std::snprintf(line, sizeof line,
+                "%d joints, %d hinges, %d frames in %.3f s; wrote "
+                "%s/{skeleton.json,trajectory.csv,segments.csv}\n",
+                static_cast<int>(result.skeleton.joints.size()), result.skeleton.dof(),
+                frames.frame_count, result.seconds, options.output.c_str());
+  out << line;
+}
+
+}  // namespace humsynth::app

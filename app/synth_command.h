@@ -1,0 +1,35 @@
+#pragma once
+
+#include <humsynth/synth/segment_frames.h>
+#include <humsynth/synth/skeleton_synthesis.h>
+
+#include <optional>
+#include <ostream>
+#include <string>
+
+namespace humsynth::app {
+
+struct CaptureOptions {
+  std::string capture;
+  std::string markerset;  ///< built-in name or file; empty: automatic
+  std::string bvh_map;    ///< BVH joint mapping file; empty: the CMU names
+  std::string up;         ///< x, y or z; empty: the format's convention
+  std::optional<int> reference_frame;
+};
+
+/// Segment frames of any capture humsynth reads: marker clusters fitted for C3D and TRC, joints
+/// taken directly for BVH. Messages go to `log`.
+synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostream& log);
+
+struct SynthOptions {
+  CaptureOptions capture;
+  std::string topology;  ///< topology file; empty: the paper's
+  synth::JointSynthesisOptions joint;
+  std::string output;
+};
+
+/// `humsynth synth`: writes skeleton.json, trajectory.csv and segments.csv into the output folder
+/// and prints a per-joint summary to `out`, notes to `log`.
+void RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log);
+
+}  // namespace humsynth::app

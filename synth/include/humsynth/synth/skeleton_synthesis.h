@@ -1,0 +1,56 @@
+#pragma once
+
+/// The hierarchical synthesis of the whole skeleton (the paper's Sect. IV-C): every joint of the
+/// topology solved from its two segments' captured motion, chain by chain from the root, then the
+/// joint trajectories of every capture frame.
+
+#include <humsynth/synth/joint_synthesis.h>
+#include <humsynth/synth/segment_frames.h>
+#include <humsynth/synth/skeleton.h>
+#include <humsynth/synth/trajectory.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace humsynth::synth {
+
+/// Joint types that differ from the paper's topology (DESIGN.md: never the names).
+struct Topology {
+  std::map<std::string, JointType> types;
+  JointType typeOf(const JointDef& joint) const;
+};
+
+/// `{"format": "humsynth.topology/1", "joints": {"lumbar": "S", "shoulder_l": "T"}}`. Throws
+/// InputError naming the file and the joint for unknown joints or types.
+Topology ParseTopology(const std::string& text, const std::string& path);
+Topology ReadTopology(const std::string& path);
+
+struct SynthesisOptions {
+  JointSynthesisOptions joint;
+  Topology topology;
+};
+
+struct SynthesisResult {
+  Skeleton skeleton;
+  Trajectory trajectory;
+  std::vector<JointSolution> solutions;  ///< one per joint in skeleton.joints
+  /// Plain words: joints left out and why, frames interpolated.
+  std::vector<std::string> messages;
+  double seconds = 0.0;
+};
+
+/// Solves every joint whose two segments are tracked and whose parent segment is in the skeleton
+/// (the pelvis is the root; chains whose segments are missing are left out with a message, never
+/// invented). The trajectory covers every capture frame: angles where the joint's segments were
+/// tracked, linear interpolation across gaps (counted in the messages), the root pose NaN where
+/// the pelvis is untracked. Throws InputError when the pelvis is not tracked at all.
+SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames,
+                                   const SynthesisOptions& options = {});
+
+/// segments.csv (DESIGN.md): `time` then `<segment>_x,_y,_z,_qw,_qx,_qy,_qz` for every segment of
+/// Segments(), empty cells where a segment is not tracked.
+std::string SegmentFramesToCsv(const SegmentFrames& frames);
+void WriteSegmentFrames(const std::string& path, const SegmentFrames& frames);
+
+}  // namespace humsynth::synth
