@@ -100,6 +100,19 @@ int main(int argc, char** argv) {
   synth_cmd->add_option("--loss", synth.joint.loss, "none, huber or cauchy")->capture_default_str();
   synth_cmd->add_option("--loss-scale", synth.joint.loss_scale, "where the robust loss starts")
       ->capture_default_str();
+  synth_cmd
+      ->add_option("--frames-used", synth.frame_selection,
+                   "frames the structure is fitted to: all, even or informative "
+                   "(with --max-frames)")
+      ->capture_default_str();
+  synth_cmd
+      ->add_option("--max-frames", synth.max_frames,
+                   "with --frames-used even|informative: how many")
+      ->capture_default_str();
+  synth_cmd
+      ->add_option("--repeats", synth.repeats,
+                   "the paper's repeated synthesis: average over N interleaved subsets")
+      ->capture_default_str();
   synth_cmd->add_option("-o,--output", synth.output, "output folder")->required();
 
   try {

@@ -56,6 +56,9 @@ void RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log)
   const synth::SegmentFrames frames = LoadSegmentFrames(options.capture, log);
   synth::SynthesisOptions synthesis;
   synthesis.joint = options.joint;
+  synthesis.frame_selection = options.frame_selection;
+  synthesis.max_frames = options.max_frames;
+  synthesis.repeats = options.repeats;
   if (!options.topology.empty()) synthesis.topology = synth::ReadTopology(options.topology);
   const synth::SynthesisResult result = synth::SynthesizeSkeleton(frames, synthesis);
   for (const std::string& message : result.messages) log << "synthesis: " << message << "\n";

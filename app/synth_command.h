@@ -25,6 +25,9 @@ struct SynthOptions {
   CaptureOptions capture;
   std::string topology;  ///< topology file; empty: the paper's
   synth::JointSynthesisOptions joint;
+  std::string frame_selection = "all";
+  int max_frames = 0;
+  int repeats = 1;
   std::string output;
 };
 

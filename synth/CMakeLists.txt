@@ -23,6 +23,7 @@ humsynth_add_library(synth
     src/error_metric.cc
     src/example_chains.cc
     src/joint_estimate.cc
+    src/joint_ik.cc
     src/joint_models.cc
     src/joint_synthesis.cc
     src/marker_capture.cc

@@ -1,7 +1,9 @@
 #include <humsynth/synth/atomic_file.h>
 #include <humsynth/synth/input_error.h>
+#include <humsynth/synth/joint_ik.h>
 #include <humsynth/synth/skeleton_synthesis.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -48,7 +50,140 @@ int Interpolate(std::vector<double>& series, std::size_t stride, std::size_t off
   return filled;
 }
 
+// Indices of the samples the structure is fitted to.
+std::vector<std::size_t> SelectSamples(const JointMotion& motion, const SynthesisOptions& options) {
+  const std::size_t n = motion.relative.size();
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  const std::size_t k = static_cast<std::size_t>(options.max_frames);
+  if (options.frame_selection == "all" || k == 0 || k >= n) return all;
+  std::vector<std::size_t> chosen;
+  if (options.frame_selection == "even") {
+    for (std::size_t j = 0; j < k; ++j) chosen.push_back(j * (n - 1) / (k - 1 > 0 ? k - 1 : 1));
+    return chosen;
+  }
+  // "informative": farthest-point sampling in rotation, from the reference sample outwards.
+  std::vector<double> distance(n, std::numeric_limits<double>::infinity());
+  std::size_t next = 0;
+  for (std::size_t j = 0; j < k; ++j) {
+    chosen.push_back(next);
+    const Eigen::Quaterniond q = motion.relative[next].real();
+    std::size_t farthest = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = 1.0 - std::abs(q.coeffs().dot(motion.relative[i].real().coeffs()));
+      distance[i] = std::min(distance[i], d);
+      if (distance[i] > distance[farthest]) farthest = i;
+    }
+    next = farthest;
+  }
+  std::sort(chosen.begin(), chosen.end());
+  return chosen;
+}
+
+JointMotion Subset(const JointMotion& motion, const std::vector<std::size_t>& samples) {
+  JointMotion out;
+  out.parent_origin = motion.parent_origin;
+  out.child_origin = motion.child_origin;
+  for (std::size_t i : samples) {
+    out.frames.push_back(motion.frames[i]);
+    out.relative.push_back(motion.relative[i]);
+  }
+  return out;
+}
+
+// The structure fitted on `samples` (averaged over `repeats` interleaved subsets), with the
+// angles of every sample of `motion` by inverse kinematics unless the fit used them all.
+JointSolution FitJoint(const std::string& name, JointType type, const JointMotion& motion,
+                       const SynthesisOptions& options, std::vector<std::string>& notes) {
+  const std::vector<std::size_t> samples = SelectSamples(motion, options);
+  const int repeats =
+      std::max(1, std::min<int>(options.repeats, static_cast<int>(samples.size()) / 3));
+  if (samples.size() == motion.relative.size() && repeats == 1) {
+    return SolveJoint(name, type, motion, EstimateJoint(name, type, motion), options.joint);
+  }
+  std::vector<JointSolution> solutions;
+  for (int r = 0; r < repeats; ++r) {
+    std::vector<std::size_t> group;
+    for (std::size_t j = r; j < samples.size(); j += repeats) group.push_back(samples[j]);
+    const JointMotion part = Subset(motion, group);
+    JointEstimate start = EstimateJoint(name, type, part);
+    // Every repeat keeps the first one's S triad so their angles and centres are comparable.
+    if (r > 0 && type == JointType::kSpherical) start.joint.axes = solutions[0].joint.axes;
+    solutions.push_back(SolveJoint(name, type, part, start, options.joint));
+  }
+  JointSolution out = solutions[0];
+  if (repeats > 1) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    std::vector<Eigen::Vector3d> axes(out.joint.axes.size(), Eigen::Vector3d::Zero());
+    for (const JointSolution& s : solutions) {
+      centre += s.joint.center;
+      for (std::size_t a = 0; a < axes.size(); ++a) {
+        const double sign = s.joint.axes[a].dot(solutions[0].joint.axes[a]) < 0 ? -1.0 : 1.0;
+        axes[a] += sign * s.joint.axes[a];
+      }
+    }
+    out.joint.center = centre / repeats;
+    double spread = 0.0;
+    for (const JointSolution& s : solutions)
+      spread += (s.joint.center - out.joint.center).squaredNorm();
+    if (type != JointType::kSpherical) {
+      for (std::size_t a = 0; a < axes.size(); ++a) out.joint.axes[a] = axes[a].normalized();
+      if (axes.size() == 2) {
+        out.joint.axes[1] =
+            (out.joint.axes[1] - out.joint.axes[1].dot(out.joint.axes[0]) * out.joint.axes[0])
+                .normalized();
+      }
+    }
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "%s: %d repeated syntheses averaged; their centres spread "
+                  "%.2f mm rms",
+                  name.c_str(), repeats, 1e3 * std::sqrt(spread / repeats));
+    notes.push_back(line);
+  }
+  // Angles of every frame on the final structure (inverse kinematics, continuous).
+  const int dof = out.joint.dof();
+  JointIkOptions ik;
+  ik.dual_weight =
+      options.joint.translation_scale_m > 0 ? 1.0 / options.joint.translation_scale_m : 1.0;
+  const Eigen::Vector3d o =
+      options.joint.local_origin
+          ? Eigen::Vector3d(0.5 * (motion.parent_origin + motion.child_origin))
+          : Eigen::Vector3d::Zero();
+  out.frames = motion.frames;
+  out.angles.assign(motion.relative.size() * dof, 0.0);
+  for (std::size_t i = 0; i < motion.relative.size(); ++i) {
+    SolveJointAngles(out.joint, motion.relative[i], i ? &out.angles[(i - 1) * dof] : nullptr,
+                     &out.angles[i * dof], ik, o);
+  }
+  out.errors = MeasureJointErrors(out.joint, out.angles, motion.relative, motion.child_origin);
+  for (int k = 0; k < dof; ++k) {
+    out.ranges[k].min = out.ranges[k].max = 0.0;
+    for (std::size_t i = 0; i < motion.relative.size(); ++i) {
+      out.ranges[k].min = std::min(out.ranges[k].min, out.angles[i * dof + k]);
+      out.ranges[k].max = std::max(out.ranges[k].max, out.angles[i * dof + k]);
+    }
+  }
+  double seconds = 0.0;
+  for (const JointSolution& s : solutions) seconds += s.report.seconds;
+  out.report.seconds = seconds;
+  return out;
+}
+
 }  // namespace
+
+void SynthesisOptions::Validate() const {
+  joint.Validate();
+  if (frame_selection != "all" && frame_selection != "even" && frame_selection != "informative") {
+    throw InputError("--frames-used must be all, even or informative, got '" + frame_selection +
+                     "'");
+  }
+  if (max_frames < 0 || (frame_selection != "all" && max_frames > 0 && max_frames < 3)) {
+    throw InputError("--max-frames must be 0 (all) or at least 3, got " +
+                     std::to_string(max_frames));
+  }
+  if (repeats < 1) throw InputError("--repeats must be at least 1, got " + std::to_string(repeats));
+}
 
 JointType Topology::typeOf(const JointDef& joint) const {
   const auto it = types.find(joint.name);
@@ -85,7 +220,7 @@ Topology ReadTopology(const std::string& path) { return ParseTopology(ReadFileBy
 
 SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  options.joint.Validate();
+  options.Validate();
   SynthesisResult out;
   if (!frames.find("pelvis")) {
     throw InputError(frames.source +
@@ -125,8 +260,7 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
                              std::to_string(motion.relative.size()) + " frames");
       continue;
     }
-    const JointEstimate initial = EstimateJoint(def.name, type, motion);
-    JointSolution solution = SolveJoint(def.name, type, motion, initial, options.joint);
+    JointSolution solution = FitJoint(def.name, type, motion, options, out.messages);
 
     SkeletonJoint joint;
     joint.name = def.name;
@@ -136,7 +270,7 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
     joint.center = solution.joint.center;
     joint.axes = solution.joint.axes;
     joint.error = solution.errors;
-    joint.frames_used = static_cast<int>(solution.frames.size());
+    joint.frames_used = static_cast<int>(SelectSamples(motion, options).size());
     joint.solve_seconds = solution.report.seconds;
     joint.hinge_ranges = solution.ranges;
     if (!solution.report.converged && type != JointType::kRigid) {

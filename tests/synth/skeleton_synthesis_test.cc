@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 #include <humsynth/synth/error_metric.h>
 #include <humsynth/synth/input_error.h>
+#include <humsynth/synth/joint_ik.h>
 #include <humsynth/synth/performer.h>
+#include <humsynth/synth/segment_fit.h>
 #include <humsynth/synth/skeleton_synthesis.h>
 
 #include <cmath>
@@ -113,6 +115,82 @@ TEST(SynthesizeSkeleton, TopologyFileSetsJointTypes) {
   EXPECT_THROW(
       ParseTopology(R"({"format": "humsynth.topology/1", "joints": {"neck": "ball"}})", "t.json"),
       InputError);
+}
+
+TEST(SynthesizeSkeleton, FrameSelectionAndRepeatsStayExactOnExactData) {
+  PerformerOptions options;
+  options.motion = PerformerMotion::kRom;
+  options.frames = 600;
+  const Performer p = GeneratePerformer(options);
+  struct Case {
+    const char* selection;
+    int max_frames;
+    int repeats;
+  };
+  for (const Case c : {Case{"even", 60, 1}, Case{"informative", 40, 1}, Case{"all", 0, 3}}) {
+    SCOPED_TRACE(c.selection + std::string(" repeats ") + std::to_string(c.repeats));
+    SynthesisOptions so;
+    so.frame_selection = c.selection;
+    so.max_frames = c.max_frames;
+    so.repeats = c.repeats;
+    const SynthesisResult r = SynthesizeSkeleton(p.true_segments, so);
+    for (const SkeletonJoint& joint : r.skeleton.joints) {
+      const SkeletonJoint* truth = p.truth.find(joint.name);
+      if (joint.type == JointType::kSpherical || joint.type == JointType::kUniversal) {
+        EXPECT_LE((joint.center - truth->center).norm(), 1e-6) << joint.name;
+      }
+      if (c.max_frames > 0) {
+        EXPECT_EQ(joint.frames_used, c.max_frames) << joint.name;
+      }
+      // Every frame's angles, fitted or not, reproduce the motion (inverse kinematics).
+      EXPECT_LE(joint.error->rotation_rad.max, 1e-6) << joint.name;
+      EXPECT_LE(joint.error->position_m.max, 1e-6) << joint.name;
+    }
+    if (c.repeats > 1) {
+      std::string all;
+      for (const std::string& m : r.messages) all += m + "\n";
+      EXPECT_THAT(all, HasSubstr("hip_l: 3 repeated syntheses averaged"));
+    }
+  }
+}
+
+TEST(SolveJointAngles, ReproducesTheFitsOwnAngles) {
+  // At the solution of the joint fit each frame's angles are optimal for the structure, so
+  // inverse kinematics on that structure must land on the same angles (to the solver's
+  // convergence, ~1e-9 rad here).
+  PerformerOptions options;
+  options.motion = PerformerMotion::kDance;
+  options.frames = 300;
+  options.noise_mm = 1.0;
+  const Performer p = GeneratePerformer(options);
+  const SegmentFrames frames = FitSegmentFrames(p.markers, p.marker_set);
+  for (const char* name : {"shoulder_l", "knee_r", "wrist_l"}) {
+    const SkeletonJoint& truth = *p.truth.find(name);
+    const JointMotion motion = RelativeJointMotion(frames, truth.parent, truth.child);
+    const JointSolution s =
+        SolveJoint(name, truth.type, motion, EstimateJoint(name, truth.type, motion));
+    const Eigen::Vector3d o = 0.5 * (motion.parent_origin + motion.child_origin);
+    const int dof = s.joint.dof();
+    std::vector<double> angles(dof);
+    for (std::size_t i = 0; i < motion.relative.size(); i += 7) {
+      SolveJointAngles(s.joint, motion.relative[i], &s.angles[i * dof], angles.data(), {}, o);
+      for (int k = 0; k < dof; ++k) {
+        ASSERT_NEAR(angles[k], s.angles[i * dof + k], 1e-6) << name << " sample " << i;
+      }
+    }
+  }
+}
+
+TEST(SynthesisOptions, AreValidated) {
+  SynthesisOptions so;
+  so.frame_selection = "best";
+  EXPECT_THROW(so.Validate(), InputError);
+  so.frame_selection = "even";
+  so.max_frames = 2;
+  EXPECT_THROW(so.Validate(), InputError);
+  so.max_frames = 10;
+  so.repeats = 0;
+  EXPECT_THROW(so.Validate(), InputError);
 }
 
 TEST(SegmentFramesCsv, HasTheDesignedColumnsAndEmptyCells) {

@@ -15,7 +15,6 @@ namespace humsynth::synth {
 /// CentreOfMass, …) as points too; they are never markers.
 enum class PointType { kMarker, kAngle, kForce, kMoment, kPower, kScalar, kReaction, kModeled };
 
-
 /// Marker trajectories in metres, in the file's own axes (conversion to the Z-up world happens in
 /// segment framing). Missing samples are NaN in all three coordinates.
 struct MarkerCapture {

@@ -29,6 +29,19 @@ Topology ReadTopology(const std::string& path);
 struct SynthesisOptions {
   JointSynthesisOptions joint;
   Topology topology;
+  /// Which frames the structure is fitted to: "all" (default), "even" (max_frames evenly spaced)
+  /// or "informative" (max_frames chosen greedily to spread the joint's rotations as far apart as
+  /// possible, so a long capture's quiet stretches cost nothing). Angles of every frame follow
+  /// by inverse kinematics on the fitted structure.
+  std::string frame_selection = "all";
+  int max_frames = 0;
+  /// The paper's repeated synthesis (end of Sect. IV-C): fit the structure on `repeats`
+  /// interleaved subsets of the selected frames and average the solutions; the spread between
+  /// them is reported.
+  int repeats = 1;
+
+  /// Throws InputError naming the bad option.
+  void Validate() const;
 };
 
 struct SynthesisResult {
