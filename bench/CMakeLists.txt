@@ -11,3 +11,13 @@ humsynth_add_benchmark(kinematics_bench SOURCES kinematics_bench.cc LIBS humsynt
 humsynth_add_benchmark(segment_frames_bench SOURCES segment_frames_bench.cc LIBS humsynth::synth)
 humsynth_add_benchmark(trc_bench SOURCES trc_bench.cc LIBS humsynth::synth)
 humsynth_add_benchmark(c3d_bench SOURCES c3d_bench.cc LIBS humsynth::synth)
+# The solver experiments rebuild joint_synthesis.cc's Ceres problem, so this one links Ceres too.
+humsynth_add_benchmark(synthesis_bench SOURCES synthesis_bench.cc
+                       LIBS humsynth::synth Ceres::ceres)
+
+# The paper's study (Fig. 6, Fig. 7 and its claims) on generated and real captures: a plain program.
+add_executable(paper_study paper_study.cc)
+target_link_libraries(paper_study PRIVATE humsynth::synth)
+target_compile_definitions(paper_study PRIVATE
+  HUMSYNTH_DEFAULT_SHARED_DIR="${HUMSYNTH_SHARED_DIR}")
+humsynth_set_warnings(paper_study)
