@@ -29,18 +29,6 @@ using ::testing::HasSubstr;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// MarkerCapture::markerIndex, re-stated here: marker_capture.cc also holds ReadMarkerCapture,
-/// which needs the TRC reader (another branch), so linking it would break this branch's build.
-int MarkerIndex(const MarkerCapture& c, const std::string& label) {
-  for (int i = 0; i < c.pointCount(); ++i) {
-    const std::string& l = c.labels[i];
-    const std::size_t colon = l.rfind(':');
-    const std::string bare = colon == std::string::npos ? l : l.substr(colon + 1);
-    if (c.types[i] == PointType::kMarker && bare == label) return i;
-  }
-  return -1;
-}
-
 bool AllNaN(const Eigen::Vector3d& p) {
   return std::isnan(p.x()) && std::isnan(p.y()) && std::isnan(p.z());
 }
@@ -364,8 +352,8 @@ TEST(C3dWriter, PointTypesRoundTripThroughTypeLists) {
   }
   const MarkerCapture out = ParseC3d(EncodeC3d(in), "types.c3d");
   EXPECT_EQ(out.types, in.types);
-  EXPECT_EQ(MarkerIndex(out, "LASI"), 0);   // Subject: prefix stripped by MarkerLabel
-  EXPECT_EQ(MarkerIndex(out, "Out0"), -1);  // an angle, not a marker
+  EXPECT_EQ(out.markerIndex("LASI"), 0);   // Subject: prefix stripped by MarkerLabel
+  EXPECT_EQ(out.markerIndex("Out0"), -1);  // an angle, not a marker
 }
 
 TEST(C3dWriter, WriteC3dThenReadC3d) {
@@ -804,15 +792,15 @@ TEST(C3dSharedCaptures, PlugInGaitOutputsAreNotMarkers) {
        {"pig_walk_pycgm/Movement_trial.c3d", "pig_walk_pycgm/Static_trial.c3d"}) {
     SCOPED_TRACE(file);
     const MarkerCapture c = ReadC3d(Mocap(file));
-    for (const char* m : kPigMarkers) EXPECT_GE(MarkerIndex(c, m), 0) << m;
-    EXPECT_EQ(c.types[MarkerIndex(c, "LKNE")], PointType::kMarker);
+    for (const char* m : kPigMarkers) EXPECT_GE(c.markerIndex(m), 0) << m;
+    EXPECT_EQ(c.types[c.markerIndex("LKNE")], PointType::kMarker);
     const auto count = [&](PointType t) { return std::count(c.types.begin(), c.types.end(), t); };
     EXPECT_EQ(count(PointType::kAngle), 26);
     const int angle = static_cast<int>(std::find(c.labels.begin(), c.labels.end(), "LKneeAngles") -
                                        c.labels.begin());
     ASSERT_LT(angle, c.pointCount());
     EXPECT_EQ(c.types[angle], PointType::kAngle);
-    EXPECT_EQ(MarkerIndex(c, "LKneeAngles"), -1);
+    EXPECT_EQ(c.markerIndex("LKneeAngles"), -1);
   }
   const MarkerCapture movement = ReadC3d(Mocap("pig_walk_pycgm/Movement_trial.c3d"));
   EXPECT_EQ(movement.first_frame, 695);
@@ -852,19 +840,19 @@ TEST(C3dSharedCaptures, CmuSpuriousMarkerIsAlmostEmpty) {
   HUMSYNTH_REQUIRE_SHARED_MOCAP();
   const MarkerCapture c = ReadC3d(Mocap("cmu_01_01_jumps/01_01.c3d"));
   EXPECT_EQ(c.first_frame, 40);
-  const int i = MarkerIndex(c, "RBAC-1");
+  const int i = c.markerIndex("RBAC-1");
   ASSERT_GE(i, 0);
   int visible = 0;
   for (int f = 0; f < c.frameCount(); ++f) visible += c.visible(f, i);
   EXPECT_NEAR(1.0 - static_cast<double>(visible) / c.frameCount(), 0.997, 0.002);
-  EXPECT_GE(MarkerIndex(c, "RBAC"), 0);
+  EXPECT_GE(c.markerIndex("RBAC"), 0);
 }
 
 TEST(C3dSharedCaptures, SubjectPrefixesAreKept) {
   HUMSYNTH_REQUIRE_SHARED_MOCAP();
   const MarkerCapture cmu = ReadC3d(Mocap("cmu_85_02_jumptwist/85_02.c3d"));
   for (const std::string& l : cmu.labels) EXPECT_EQ(l.rfind("Male:", 0), 0u) << l;
-  EXPECT_GE(MarkerIndex(cmu, "LFWT"), 0);
+  EXPECT_GE(cmu.markerIndex("LFWT"), 0);
 
   const MarkerCapture hdm = ReadC3d(Mocap("hdm05_mm_walk_floor/HDM_mm_01-02_03_120.c3d"));
   int meinard = 0;
@@ -936,7 +924,7 @@ TEST(C3dSharedCaptures, QualisysAndQtmFirstFrames) {
   EXPECT_EQ(ReadC3d(Mocap("qualisys_gait/Qualisys.c3d")).first_frame, 705);
   const MarkerCapture hip = ReadC3d(Mocap("func_hip_knee_qtm/right_hip.c3d"));
   EXPECT_EQ(hip.first_frame, 18);
-  EXPECT_GE(MarkerIndex(hip, "RAMR1"), 0);  // the upstream typo
+  EXPECT_GE(hip.markerIndex("RAMR1"), 0);  // the upstream typo
 }
 
 }  // namespace
