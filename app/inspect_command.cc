@@ -1,5 +1,6 @@
 #include "inspect_command.h"
 
+#include <humsynth/synth/asf_amc.h>
 #include <humsynth/synth/bvh.h>
 #include <humsynth/synth/input_error.h>
 #include <humsynth/synth/marker_capture.h>
@@ -179,10 +180,51 @@ void InspectBvh(const InspectOptions& options, std::ostream& out) {
   for (const std::string& note : m.notes) out << "  note: " << note << "\n";
 }
 
+void InspectAsfAmc(const InspectOptions& options, std::ostream& out) {
+  const bool amc = Extension(options.capture) == ".amc";
+  const std::string asf_path = amc ? synth::FindAsfFor(options.capture) : options.capture;
+  const synth::AsfSkeleton skeleton = synth::ReadAsf(asf_path);
+  const synth::AmcMotion motion =
+      amc ? synth::ReadAmc(options.capture, skeleton) : synth::AmcMotion{};
+  if (options.json) {
+    Json doc;
+    doc["path"] = options.capture;
+    doc["format"] = amc ? "AMC" : "ASF";
+    doc["skeleton"] = asf_path;
+    doc["frames"] = motion.frame_count;
+    doc["rate_hz"] = motion.rate_hz;
+    Json bones = Json::array();
+    for (const synth::AsfBone& b : skeleton.bones) {
+      bones.push_back({{"name", b.name},
+                       {"parent", b.parent < 0 ? "" : skeleton.bones[b.parent].name},
+                       {"length_m", b.length_m},
+                       {"dof", b.dof.size()}});
+    }
+    doc["bones"] = bones;
+    doc["notes"] = motion.notes;
+    out << doc.dump(2) << "\n";
+    return;
+  }
+  out << options.capture << "\n  format      "
+      << (amc ? "AMC (Acclaim motion)" : "ASF (Acclaim skeleton)") << "\n  skeleton    " << asf_path
+      << ", " << skeleton.bones.size() << " bones, " << skeleton.metres_per_unit
+      << " m per length unit\n";
+  if (amc) out << "  frames      " << motion.frame_count << " at " << motion.rate_hz << " Hz\n";
+  for (const synth::AsfBone& b : skeleton.bones) {
+    out << "    " << b.name << (b.parent >= 0 ? " (in " + skeleton.bones[b.parent].name + ")" : "")
+        << ", " << b.dof.size() << " dof\n";
+  }
+  for (const std::string& note : skeleton.notes) out << "  note: " << note << "\n";
+  for (const std::string& note : motion.notes) out << "  note: " << note << "\n";
+}
+
 }  // namespace
 
 void RunInspect(const InspectOptions& options, std::ostream& out) {
-  if (Extension(options.capture) == ".bvh") {
+  const std::string extension = Extension(options.capture);
+  if (extension == ".amc" || extension == ".asf") {
+    InspectAsfAmc(options, out);
+  } else if (extension == ".bvh") {
     InspectBvh(options, out);
   } else {
     InspectMarkers(options, out);

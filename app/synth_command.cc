@@ -1,5 +1,6 @@
 #include "synth_command.h"
 
+#include <humsynth/synth/asf_amc.h>
 #include <humsynth/synth/bvh.h>
 #include <humsynth/synth/input_error.h>
 #include <humsynth/synth/marker_capture.h>
@@ -15,17 +16,27 @@
 namespace humsynth::app {
 namespace {
 
-bool IsBvh(const std::string& path) {
+std::string Extension(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e == ".bvh";
+  return e;
 }
 
 }  // namespace
 
 synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostream& log) {
   synth::SegmentFrames frames;
-  if (IsBvh(options.capture)) {
+  const std::string extension = Extension(options.capture);
+  if (extension == ".amc") {
+    const synth::AsfSkeleton skeleton = synth::ReadAsf(synth::FindAsfFor(options.capture));
+    const synth::AmcMotion motion = synth::ReadAmc(options.capture, skeleton);
+    for (const std::string& note : skeleton.notes) log << "note: " << note << "\n";
+    for (const std::string& note : motion.notes) log << "note: " << note << "\n";
+    log << "skeleton: " << skeleton.path << "\n";
+    frames =
+        synth::SegmentFramesFromAsfAmc(skeleton, motion, options.up.empty() ? 'y' : options.up[0],
+                                       options.reference_frame.value_or(0));
+  } else if (extension == ".bvh") {
     const synth::BvhMotion motion = synth::ReadBvh(options.capture);
     for (const std::string& note : motion.notes) log << "note: " << note << "\n";
     const synth::BvhMapping mapping =

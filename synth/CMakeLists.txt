@@ -14,6 +14,7 @@ configure_file(src/embedded_marker_sets.cc.in
 
 humsynth_add_library(synth
   SOURCES
+    src/asf_amc.cc
     src/atomic_file.cc
     src/body_model.cc
     src/bvh.cc

@@ -7,6 +7,7 @@ target_compile_definitions(humsynth_test_support INTERFACE
 
 humsynth_add_test(synth_test
   SOURCES
+    synth/asf_amc_test.cc
     synth/autodiff_test.cc
     synth/bvh_test.cc
     synth/c3d_test.cc

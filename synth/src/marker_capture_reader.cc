@@ -20,7 +20,7 @@ MarkerCapture ReadMarkerCapture(const std::string& path) {
   }
   if (extension == ".trc") return ReadTrc(path);
   throw InputError(path + ": unknown capture format '" + extension +
-                   "' (humsynth reads .c3d and .trc markers, and .bvh joints)");
+                   "' (humsynth reads .c3d and .trc markers, .bvh joints and .asf/.amc bones)");
 }
 
 }  // namespace humsynth::synth
