@@ -22,6 +22,8 @@
 #include <string>
 #include <system_error>
 
+#include "internal/text_format.h"
+
 namespace humsynth::synth {
 namespace {
 
@@ -532,13 +534,7 @@ BvhMapping CmuBvhMapping() {
 
 BvhMapping ReadBvhMapping(const std::string& path) {
   const std::string text = ReadFileBytes(path);
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": byte " + std::to_string(e.byte) + ": not valid JSON (" + e.what() +
-                     ")");
-  }
+  const nlohmann::json json = internal::ParseJson(text, path);
   if (!json.is_object()) throw InputError(path + ": expected a JSON object at the top");
   const auto format = json.find("format");
   if (format == json.end() || !format->is_string() || *format != "humsynth.bvhmap/1") {

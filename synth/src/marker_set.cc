@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "internal/text_format.h"
+
 namespace humsynth::synth {
 namespace internal {
 const std::vector<std::string>& EmbeddedMarkerSetFiles();
@@ -94,13 +96,7 @@ std::vector<MarkerSet> BuiltinMarkerSets() {
 }
 
 MarkerSet ParseMarkerSet(const std::string& text, const std::string& path) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": byte " + std::to_string(e.byte) + ": not valid JSON (" + e.what() +
-                     ")");
-  }
+  const nlohmann::json doc = internal::ParseJson(text, path);
   auto fail = [&](const std::string& what) { throw InputError(path + ": " + what); };
   if (!doc.is_object()) fail("expected a JSON object");
   if (doc.value("format", std::string()) != "humsynth.markerset/1") {

@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "internal/text_format.h"
+
 namespace humsynth::synth {
 namespace {
 
@@ -110,13 +112,7 @@ std::string SkeletonToJson(const Skeleton& skeleton) {
 }
 
 Skeleton ParseSkeleton(const std::string& text, const std::string& path) {
-  Json doc;
-  try {
-    doc = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    throw InputError(path + ": byte " + std::to_string(e.byte) + ": not valid JSON (" + e.what() +
-                     ")");
-  }
+  const Json doc = internal::ParseJson<Json>(text, path);
   const Reader r(path);
   if (r.String(doc, "format", "top level") != "humsynth.skeleton/1") {
     r.Fail("format", "expected \"humsynth.skeleton/1\"");

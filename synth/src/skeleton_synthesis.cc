@@ -10,18 +10,12 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "internal/text_format.h"
+
 namespace humsynth::synth {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-void Cell(std::string& out, double value) {
-  out += ',';
-  if (std::isnan(value)) return;
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  out += buffer;
-}
 
 // Fills NaN runs of a series by linear interpolation between the nearest known values (held
 // constant before the first and after the last); returns how many values were filled.
@@ -191,13 +185,7 @@ JointType Topology::typeOf(const JointDef& joint) const {
 }
 
 Topology ParseTopology(const std::string& text, const std::string& path) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": byte " + std::to_string(e.byte) + ": not valid JSON (" + e.what() +
-                     ")");
-  }
+  const nlohmann::json doc = internal::ParseJson(text, path);
   if (!doc.is_object() || doc.value("format", std::string()) != "humsynth.topology/1") {
     throw InputError(path + ": \"format\" must be \"humsynth.topology/1\"");
   }
@@ -324,9 +312,7 @@ std::string SegmentFramesToCsv(const SegmentFrames& frames) {
   }
   out += '\n';
   for (int f = 0; f < frames.frame_count; ++f) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.17g", frames.rate_hz > 0 ? f / frames.rate_hz : f);
-    out += buffer;
+    out += internal::FormatDouble(frames.rate_hz > 0 ? f / frames.rate_hz : f);
     for (const SegmentDef& s : Segments()) {
       const SegmentTrack* track = frames.find(s.name);
       if (!track || !track->tracked[f]) {
@@ -335,7 +321,8 @@ std::string SegmentFramesToCsv(const SegmentFrames& frames) {
       }
       const Eigen::Vector3d p = track->pose[f].translation();
       const Eigen::Quaterniond& q = track->pose[f].rotation();
-      for (double v : {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()}) Cell(out, v);
+      for (double v : {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()})
+        internal::AppendCsvCell(out, v);
     }
     out += '\n';
   }
