@@ -24,6 +24,7 @@ humsynth_add_library(synth
     src/example_chains.cc
     src/joint_estimate.cc
     src/joint_models.cc
+    src/joint_observability.cc
     src/joint_synthesis.cc
     src/marker_capture.cc
     src/marker_capture_reader.cc

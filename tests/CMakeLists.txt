@@ -14,6 +14,7 @@ humsynth_add_test(synth_test
     synth/error_metric_test.cc
     synth/joint_estimate_test.cc
     synth/joint_models_test.cc
+    synth/joint_observability_test.cc
     synth/joint_synthesis_test.cc
     synth/marker_set_test.cc
     synth/performer_test.cc

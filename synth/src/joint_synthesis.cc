@@ -5,6 +5,7 @@
 #include <humsynth/synth/input_error.h>
 #include <humsynth/synth/joint_synthesis.h>
 
+#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -85,6 +86,213 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const JointSynthesisOptions& optio
   return nullptr;
 }
 
+// Eigenvalues below this fraction of the largest are numerically null: a symmetric JᵀJ summed over
+// thousands of samples carries rounding of about machine epsilon times its largest eigenvalue, so
+// 1e-10 leaves six orders of margin while keeping genuinely weak (but present) information.
+constexpr double kRankTolerance = 1e-10;
+
+// Pseudo-inverse of a symmetric positive semi-definite matrix; `null_count` gets how many
+// eigenvalues fell below the rank threshold.
+Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& a, int* null_count = nullptr) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(a);
+  const Eigen::VectorXd& lambda = eig.eigenvalues();
+  const double top = lambda.size() ? std::max(lambda.maxCoeff(), 0.0) : 0.0;
+  Eigen::VectorXd inverse = Eigen::VectorXd::Zero(lambda.size());
+  int nulls = 0;
+  for (Eigen::Index k = 0; k < lambda.size(); ++k) {
+    if (top > 0 && lambda[k] > kRankTolerance * top) {
+      inverse[k] = 1.0 / lambda[k];
+    } else {
+      ++nulls;
+    }
+  }
+  if (null_count) *null_count = nulls;
+  return eig.eigenvectors() * inverse.asDiagonal() * eig.eigenvectors().transpose();
+}
+
+// σ along the largest principal direction of a covariance block, and that direction.
+double LargestSigma(const Eigen::MatrixXd& covariance, Eigen::VectorXd* direction = nullptr) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(covariance);
+  const Eigen::Index last = covariance.rows() - 1;
+  if (direction) *direction = eig.eigenvectors().col(last);
+  return std::sqrt(std::max(eig.eigenvalues()[last], 0.0));
+}
+
+Eigen::Matrix3d Cross(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// One residual block of the solved problem: its cost function (owned by the problem) and the
+// sample's angle block.
+struct SampleBlock {
+  ceres::CostFunction* cost;
+  double* theta;
+  DualQuaterniond data;  ///< the sample's relative motion as fitted (local coordinates, signed)
+};
+
+// How a small world-frame displacement of the parent's or child's reference pose changes a
+// sample's data: X' = E_p*·X·E_c (a reference pose error right-multiplies every P_s^i). Columns:
+// parent rotation about its segment origin (3), parent translation (3), the same for the child;
+// rows the 8 coefficients, dual part × `dual_weight`. `p_parent`, `p_child` in local coordinates.
+Eigen::Matrix<double, 8, 12> ReferenceSensitivity(const DualQuaterniond& x,
+                                                  const Eigen::Vector3d& p_parent,
+                                                  const Eigen::Vector3d& p_child,
+                                                  double dual_weight) {
+  Eigen::Matrix<double, 8, 12> g;
+  for (int k = 0; k < 6; ++k) {
+    // A small rotation ω about p is 1 + ½(0, ω) + ε·½(0, p × ω); a translation t is 1 + ε·½(0, t).
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(k % 3);
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::Vector3d& p = side == 0 ? p_parent : p_child;
+      const Eigen::Vector3d real = k < 3 ? Eigen::Vector3d(0.5 * e) : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d dual =
+          k < 3 ? Eigen::Vector3d(0.5 * p.cross(e)) : Eigen::Vector3d(0.5 * e);
+      const DualQuaterniond xi(Eigen::Quaterniond(0, real.x(), real.y(), real.z()),
+                               Eigen::Quaterniond(0, dual.x(), dual.y(), dual.z()));
+      // E* = 1 − ξ to first order for the parent; E = 1 + ξ for the child.
+      const Eigen::Matrix<double, 8, 1> column =
+          side == 0 ? Eigen::Matrix<double, 8, 1>(-(xi * x).vector8())
+                    : Eigen::Matrix<double, 8, 1>((x * xi).vector8());
+      g.col(side * 6 + k) = column;
+    }
+  }
+  g.bottomRows<4>() *= dual_weight;
+  return g;
+}
+
+// The structure's ambient parameter blocks and how a tangent step moves them.
+struct StructureBlocks {
+  std::vector<double*> blocks;  ///< ambient parameter blocks before the sample's angles
+  std::vector<int> sizes;
+  Eigen::MatrixXd tangent;  ///< ambient × tangent: d(ambient)/d(step) at the solution
+};
+
+// The covariance of the structure's tangent step with the angles eliminated (JointUncertainty).
+JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& structure,
+                                    const std::vector<SampleBlock>& samples,
+                                    const ceres::LossFunction* loss,
+                                    const std::array<Eigen::Vector3d, 2>& axes_world,
+                                    const Eigen::Vector3d& p_parent, const Eigen::Vector3d& p_child,
+                                    double dual_weight) {
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  JointUncertainty out;
+  const int dof = DegreesOfFreedom(type);
+  const int ambient = static_cast<int>(structure.tangent.rows());
+  const int p = static_cast<int>(structure.tangent.cols());
+  const std::size_t n = samples.size();
+  const double redundancy = 8.0 * n - p - static_cast<double>(n) * dof;
+  if (redundancy <= 0) return out;
+
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(p, p);
+  double weighted_squares = 0.0;
+  // For the reference poses' error: the structure's sensitivity to it, and the moments that
+  // estimate the segment poses' per-frame noise (rotation σ_ω², translation σ_t²) from the real
+  // and dual residuals: E|r_part|² = σ_ω²·a_part + σ_t²·b_part.
+  Eigen::MatrixXd reference = Eigen::MatrixXd::Zero(p, 12);
+  Eigen::Matrix2d moments = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d observed = Eigen::Vector2d::Zero();
+  std::vector<RowMajor> jacobian_storage(structure.blocks.size() + 1);
+  for (const SampleBlock& sample : samples) {
+    std::vector<const double*> parameters(structure.blocks.begin(), structure.blocks.end());
+    parameters.push_back(sample.theta);
+    std::vector<double*> jacobians;
+    for (std::size_t b = 0; b < structure.blocks.size(); ++b) {
+      jacobian_storage[b].resize(8, structure.sizes[b]);
+      jacobians.push_back(jacobian_storage[b].data());
+    }
+    jacobian_storage.back().resize(8, dof);
+    jacobians.push_back(jacobian_storage.back().data());
+    Eigen::Matrix<double, 8, 1> r;
+    if (!sample.cost->Evaluate(parameters.data(), r.data(), jacobians.data())) continue;
+    Eigen::MatrixXd j_ambient(8, ambient);
+    for (std::size_t b = 0, column = 0; b < structure.blocks.size(); ++b) {
+      j_ambient.middleCols(column, structure.sizes[b]) = jacobian_storage[b];
+      column += structure.sizes[b];
+    }
+    const Eigen::MatrixXd j_s = j_ambient * structure.tangent;
+    const Eigen::MatrixXd j_a = jacobian_storage.back();
+    // A robust loss weighs each sample by ρ'(s) (the Gauss–Newton approximation Ceres uses).
+    double weight = 1.0;
+    const double squares = r.squaredNorm();
+    if (loss) {
+      double rho[3];
+      loss->Evaluate(squares, rho);
+      weight = rho[1];
+    }
+    weighted_squares += weight * squares;
+    // Q projects out what this sample's own angles absorb: JₛᵀQJₛ is its Schur complement term
+    // JₛᵀJₛ − JₛᵀJₐ(JₐᵀJₐ)⁺JₐᵀJₛ.
+    const Eigen::Matrix<double, 8, 8> q =
+        Eigen::Matrix<double, 8, 8>::Identity() -
+        j_a * PseudoInverse(j_a.transpose() * j_a) * j_a.transpose();
+    h += weight * (j_s.transpose() * q * j_s);
+    const Eigen::Matrix<double, 8, 12> qg =
+        q * ReferenceSensitivity(sample.data, p_parent, p_child, dual_weight);
+    reference += weight * (j_s.transpose() * qg);
+    for (int part = 0; part < 2; ++part) {
+      const Eigen::Matrix<double, 4, 12> rows = qg.middleRows<4>(4 * part);
+      moments(part, 0) +=
+          weight * (rows.middleCols<3>(0).squaredNorm() + rows.middleCols<3>(6).squaredNorm());
+      moments(part, 1) +=
+          weight * (rows.middleCols<3>(3).squaredNorm() + rows.middleCols<3>(9).squaredNorm());
+      observed[part] += weight * r.segment<4>(4 * part).squaredNorm();
+    }
+  }
+  const double variance = weighted_squares / redundancy;
+  const Eigen::MatrixXd h_inverse = PseudoInverse(h, &out.undetermined_directions);
+  // Per-frame noise, white over the samples, averages down as σ²·H⁺ ...
+  Eigen::MatrixXd covariance = variance * h_inverse;
+  // ... but the reference frame's noise is in every sample alike and does not. With the segment
+  // poses' per-frame noise (σ_ω², σ_t²) estimated from the residuals (corrected for the
+  // structure's share of the parameters), the same noise on both reference poses moves the
+  // structure by H⁺·Σᵢ JₛᵀQᵢGᵢ·e.
+  observed *= (8.0 * n - static_cast<double>(n) * dof) / redundancy;
+  Eigen::Vector2d noise = Eigen::Vector2d::Constant(-1.0);
+  if (std::abs(moments.determinant()) > kRankTolerance * moments.squaredNorm()) {
+    noise = moments.inverse() * observed;
+  }
+  if (!(noise[0] >= 0 && noise[1] >= 0)) {
+    // The residuals do not support both: explain them with the one that fits them better.
+    const double total = observed.sum();
+    const Eigen::Vector2d rotation_only(total / std::max(moments.col(0).sum(), 1e-300), 0.0);
+    const Eigen::Vector2d translation_only(0.0, total / std::max(moments.col(1).sum(), 1e-300));
+    noise = (moments * rotation_only - observed).squaredNorm() <=
+                    (moments * translation_only - observed).squaredNorm()
+                ? rotation_only
+                : translation_only;
+  }
+  Eigen::Matrix<double, 12, 1> pose_variance;
+  for (int k = 0; k < 12; ++k) pose_variance[k] = noise[(k % 6) < 3 ? 0 : 1];
+  const Eigen::MatrixXd sensitivity = h_inverse * reference;
+  covariance += sensitivity * pose_variance.asDiagonal() * sensitivity.transpose();
+
+  switch (type) {
+    case JointType::kSpherical:
+    case JointType::kUniversal: {
+      Eigen::VectorXd direction;
+      out.centre_m = LargestSigma(covariance.topLeftCorner(3, 3), &direction);
+      out.centre_direction = direction.head<3>();
+      if (type == JointType::kUniversal) {
+        // The step's last three are the world rotation vector ω that turns both axes: g ← g + ω×g.
+        const Eigen::Matrix3d omega = covariance.block(3, 3, 3, 3);
+        for (const Eigen::Vector3d& g : axes_world) {
+          out.axes_rad.push_back(LargestSigma(Cross(g) * omega * Cross(g).transpose()));
+        }
+      }
+      break;
+    }
+    case JointType::kRevolute:
+      out.line_m = LargestSigma(covariance.topLeftCorner(2, 2));
+      out.axes_rad.push_back(LargestSigma(covariance.bottomRightCorner(2, 2)));
+      break;
+    case JointType::kRigid:
+      break;
+  }
+  return out;
+}
+
 }  // namespace
 
 void JointSynthesisOptions::Validate() const {
@@ -150,6 +358,8 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     if (type == JointType::kRevolute) {
       for (int k = 0; k < 3; ++k) line[3 + k] = initial.joint.axes[0][k];
     }
+    std::vector<SampleBlock> samples;
+    samples.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
       DualQuaterniond x = to_local * motion.relative[i] * from_local;
       // J(θ + 2π) = −J(θ): match the data's sign to the starting model so that each frame's
@@ -167,6 +377,7 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
                   {initial.joint.axes[0], initial.joint.axes[1], initial.joint.axes[2]},
                   dual_weight});
           problem.AddResidualBlock(cost, loss.get(), centre.data(), theta);
+          samples.push_back({cost, theta, x});
           break;
         }
         case JointType::kUniversal: {
@@ -174,12 +385,14 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
               new ceres::AutoDiffCostFunction<UniversalResidual, 8, 3, 4, 2>(new UniversalResidual{
                   x.vector8(), {initial.joint.axes[0], initial.joint.axes[1]}, dual_weight});
           problem.AddResidualBlock(cost, loss.get(), centre.data(), rotation, theta);
+          samples.push_back({cost, theta, x});
           break;
         }
         case JointType::kRevolute: {
           auto* cost = new ceres::AutoDiffCostFunction<RevoluteResidual, 8, 6, 1>(
               new RevoluteResidual{x.vector8(), dual_weight});
           problem.AddResidualBlock(cost, loss.get(), line, theta);
+          samples.push_back({cost, theta, x});
           break;
         }
         case JointType::kRigid:
@@ -229,16 +442,60 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       case JointType::kRevolute: {
         const Eigen::Vector3d point(line[0], line[1], line[2]);
         const Eigen::Vector3d direction = Eigen::Vector3d(line[3], line[4], line[5]).normalized();
-        // Report the point of the axis nearest the initial centre: where along a hinge axis the
-        // centre lies is never determined by the motion.
-        const Eigen::Vector3d start_point = initial.joint.center - o;
-        out.joint.center = point + direction * direction.dot(start_point - point) + o;
+        // Report the point of the axis nearest the segments' midpoint: where along a hinge axis
+        // the centre lies is never determined by the motion.
+        const Eigen::Vector3d midpoint = 0.5 * (motion.parent_origin + motion.child_origin) - o;
+        out.joint.center = point + direction * direction.dot(midpoint - point) + o;
         out.joint.axes[0] = direction;
         break;
       }
       case JointType::kRigid:
         break;
     }
+
+    StructureBlocks structure;
+    switch (type) {
+      case JointType::kSpherical:
+        structure.blocks = {centre.data()};
+        structure.sizes = {3};
+        structure.tangent = Eigen::Matrix3d::Identity();
+        break;
+      case JointType::kUniversal: {
+        // q ← exp(ω/2)·q for a world rotation vector ω: dq/dω = ½·(−q_vᵀ; q_w·I − [q_v]×).
+        structure.blocks = {centre.data(), rotation};
+        structure.sizes = {3, 4};
+        structure.tangent = Eigen::MatrixXd::Zero(7, 6);
+        structure.tangent.topLeftCorner(3, 3).setIdentity();
+        const Eigen::Vector3d q_v(rotation[1], rotation[2], rotation[3]);
+        structure.tangent.block(3, 3, 1, 3) = -0.5 * q_v.transpose();
+        structure.tangent.block(4, 3, 3, 3) =
+            0.5 * (rotation[0] * Eigen::Matrix3d::Identity() - Cross(q_v));
+        break;
+      }
+      case JointType::kRevolute: {
+        // Steps across the line only: the point moves and the direction turns in the plane
+        // perpendicular to it (the slide along the axis, a pure gauge, is no parameter).
+        const Eigen::Vector3d d = Eigen::Vector3d(line[3], line[4], line[5]).normalized();
+        const Eigen::Vector3d a = d.unitOrthogonal(), b = d.cross(a);
+        structure.blocks = {line};
+        structure.sizes = {6};
+        structure.tangent = Eigen::MatrixXd::Zero(6, 4);
+        structure.tangent.block(0, 0, 3, 1) = a;
+        structure.tangent.block(0, 1, 3, 1) = b;
+        structure.tangent.block(3, 2, 3, 1) = a;
+        structure.tangent.block(3, 3, 3, 1) = b;
+        break;
+      }
+      case JointType::kRigid:
+        break;
+    }
+    std::array<Eigen::Vector3d, 2> axes_world = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    for (std::size_t k = 0; k < 2 && k < out.joint.axes.size(); ++k) {
+      axes_world[k] = out.joint.axes[k];
+    }
+    out.uncertainty =
+        MeasureUncertainty(type, structure, samples, loss.get(), axes_world,
+                           motion.parent_origin - o, motion.child_origin - o, dual_weight);
   }
 
   out.errors = MeasureJointErrors(out.joint, out.angles, motion.relative, motion.child_origin);

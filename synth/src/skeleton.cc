@@ -103,6 +103,14 @@ std::string SkeletonToJson(const Skeleton& skeleton) {
     for (const HingeRange& r : j.hinge_ranges) {
       joint["hinge_ranges"].push_back({{"hinge", r.hinge}, {"min", r.min}, {"max", r.max}});
     }
+    if (j.uncertainty) {
+      const JointUncertainty& u = *j.uncertainty;
+      joint["uncertainty"] = {{"centre_m", u.centre_m},
+                              {"centre_direction", Vec(u.centre_direction)},
+                              {"axes_rad", u.axes_rad},
+                              {"line_m", u.line_m},
+                              {"undetermined_directions", u.undetermined_directions}};
+    }
     joint["observability"] = j.observability;
     doc["joints"].push_back(std::move(joint));
   }
@@ -176,6 +184,24 @@ Skeleton ParseSkeleton(const std::string& text, const std::string& path) {
         joint.hinge_ranges.push_back({r.String(h, "hinge", w), r.Number(r.Field(h, "min", w), w),
                                       r.Number(r.Field(h, "max", w), w)});
       }
+    }
+    if (j.contains("uncertainty")) {
+      const Json& u = j["uncertainty"];
+      const std::string w = where + ".uncertainty";
+      JointUncertainty uncertainty;
+      uncertainty.centre_m = r.Number(r.Field(u, "centre_m", w), w + ".centre_m");
+      uncertainty.centre_direction =
+          r.Vector(r.Field(u, "centre_direction", w), w + ".centre_direction");
+      const Json& axes_rad = r.Field(u, "axes_rad", w);
+      if (!axes_rad.is_array()) r.Fail(w + ".axes_rad", "expected a list of numbers");
+      for (std::size_t k = 0; k < axes_rad.size(); ++k) {
+        uncertainty.axes_rad.push_back(
+            r.Number(axes_rad[k], w + ".axes_rad[" + std::to_string(k) + "]"));
+      }
+      uncertainty.line_m = r.Number(r.Field(u, "line_m", w), w + ".line_m");
+      uncertainty.undetermined_directions = static_cast<int>(
+          r.Number(r.Field(u, "undetermined_directions", w), w + ".undetermined_directions"));
+      joint.uncertainty = uncertainty;
     }
     if (j.contains("observability") && j["observability"].is_array()) {
       for (const Json& o : j["observability"]) {

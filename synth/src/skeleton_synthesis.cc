@@ -1,5 +1,6 @@
 #include <humsynth/synth/atomic_file.h>
 #include <humsynth/synth/input_error.h>
+#include <humsynth/synth/joint_observability.h>
 #include <humsynth/synth/skeleton_synthesis.h>
 
 #include <chrono>
@@ -139,9 +140,15 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
     joint.frames_used = static_cast<int>(solution.frames.size());
     joint.solve_seconds = solution.report.seconds;
     joint.hinge_ranges = solution.ranges;
-    if (!solution.report.converged && type != JointType::kRigid) {
-      joint.observability.push_back("the solver stopped before converging: " +
-                                    solution.report.message);
+    if (type != JointType::kRigid) {
+      joint.uncertainty = solution.uncertainty;
+      if (!solution.report.converged) {
+        joint.observability.push_back("the solver stopped before converging: " +
+                                      solution.report.message);
+      }
+      for (std::string& statement : ObservabilityStatements(solution)) {
+        joint.observability.push_back(std::move(statement));
+      }
     }
     skeleton.joints.push_back(std::move(joint));
     skeleton.segments.push_back({def.child, def.parent});

@@ -40,6 +40,35 @@ TEST(Skeleton, JsonRoundTripIsExact) {
   EXPECT_EQ(back.hingeNames(), s.hingeNames());
 }
 
+TEST(Skeleton, UncertaintyRoundTripsAndIsOptional) {
+  Skeleton s = Truth();
+  JointUncertainty u;
+  u.centre_m = 1.25e-3;
+  u.centre_direction = Eigen::Vector3d(0.6, 0.0, -0.8);
+  u.axes_rad = {0.0123456789012345, 3e-5};
+  u.line_m = 0.0;
+  u.undetermined_directions = 1;
+  s.joints[3].uncertainty = u;
+  const Skeleton back = ParseSkeleton(SkeletonToJson(s), "skeleton.json");
+  ASSERT_TRUE(back.joints[3].uncertainty.has_value());
+  EXPECT_EQ(back.joints[3].uncertainty->centre_m, u.centre_m);  // bit-exact: 17 digits
+  EXPECT_EQ(back.joints[3].uncertainty->centre_direction, u.centre_direction);
+  EXPECT_EQ(back.joints[3].uncertainty->axes_rad, u.axes_rad);
+  EXPECT_EQ(back.joints[3].uncertainty->line_m, u.line_m);
+  EXPECT_EQ(back.joints[3].uncertainty->undetermined_directions, 1);
+  EXPECT_FALSE(back.joints[2].uncertainty.has_value());
+  const auto doc = nlohmann::json::parse(SkeletonToJson(s));
+  EXPECT_EQ(doc["joints"][3]["uncertainty"]["axes_rad"].size(), 2u);
+  auto bad = doc;
+  bad["joints"][3]["uncertainty"]["line_m"] = "small";
+  try {
+    ParseSkeleton(bad.dump(), "sk.json");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("sk.json: joints[3].uncertainty.line_m"));
+  }
+}
+
 TEST(Skeleton, FollowsTheDesignedFormat) {
   const auto doc = nlohmann::json::parse(SkeletonToJson(Truth()));
   EXPECT_EQ(doc["format"], "humsynth.skeleton/1");

@@ -50,10 +50,15 @@ struct JointSolution {
   std::vector<HingeRange> ranges;
   JointSolveReport report;
   double gimbal_margin_rad = 0.0;  ///< S joints: 90° minus the largest |θ2| seen
+  /// From the Jacobian at the solution (see JointUncertainty); zero for rigid joints and when
+  /// there are no more residuals than parameters.
+  JointUncertainty uncertainty;
 };
 
 /// Solves joint `name` of `type` from its segments' relative motion, starting from `initial`
-/// (EstimateJoint). A rigid joint returns at once with its errors measured.
+/// (EstimateJoint), and measures the solution's uncertainty. A rigid joint returns at once with
+/// its errors measured. An R joint's reported centre is the point of its axis nearest the
+/// midpoint of the two segments' reference origins (where along the axis is never observable).
 JointSolution SolveJoint(const std::string& name, JointType type, const JointMotion& motion,
                          const JointEstimate& initial, const JointSynthesisOptions& options = {});
 

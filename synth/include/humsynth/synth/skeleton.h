@@ -32,6 +32,24 @@ struct HingeRange {
   double max = 0.0;
 };
 
+/// How well the motion determines a joint's structure: standard deviations from the Jacobian at
+/// the solution. Two terms: (1) the Gauss–Newton covariance of the structure parameters with
+/// every frame's angles eliminated (the Schur complement H of JᵀJ), scaled by the residual
+/// variance 2·cost / (8n − parameters): per-frame noise, which averages down with the frames;
+/// (2) the reference frame's noise, which every sample shares (X^i = E_p*·X^i·E_c) and so never
+/// averages down: the segment poses' per-frame rotation and translation noise are estimated from
+/// the real and dual residuals, and the same noise on both reference poses is propagated through
+/// H⁺·Σ JₛᵀQᵢGᵢ. Without (2) the S centre σ comes out 10–50× below the actual error on noisy
+/// data. Each σ is along its largest principal direction. Directions the data do not determine
+/// at all (numerically null) are left out of the σ's and counted.
+struct JointUncertainty {
+  double centre_m = 0.0;  ///< S and T only: σ of the centre, metres
+  Eigen::Vector3d centre_direction = Eigen::Vector3d::Zero();  ///< unit, world; S and T only
+  std::vector<double> axes_rad;     ///< T and R: σ of each axis direction, radians; empty for S
+  double line_m = 0.0;              ///< R only: σ of the axis line's position across the axis, m
+  int undetermined_directions = 0;  ///< structure directions with no information at all
+};
+
 struct SkeletonJoint {
   std::string name;
   JointType type = JointType::kRigid;
@@ -44,6 +62,7 @@ struct SkeletonJoint {
   int frames_used = 0;
   double solve_seconds = 0.0;
   std::vector<HingeRange> hinge_ranges;
+  std::optional<JointUncertainty> uncertainty;  ///< absent for rigid joints
   /// Plain-words statements of what the motion could not determine.
   std::vector<std::string> observability;
 

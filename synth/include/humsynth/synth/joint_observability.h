@@ -1,0 +1,34 @@
+#pragma once
+
+/// What a joint's motion could not tell (issue "Synthesis", item 6): plain-words statements drawn
+/// from a solved joint's hinge ranges, uncertainty and gimbal margin, for skeleton.json's
+/// `observability` and the command line.
+
+#include <humsynth/synth/joint_synthesis.h>
+
+#include <string>
+#include <vector>
+
+namespace humsynth::synth {
+
+/// Thresholds of the statements (radians and metres).
+struct ObservabilityThresholds {
+  static constexpr double kDegree = 3.14159265358979323846 / 180.0;
+  double axis_range_rad = 5.0 * kDegree;      ///< R/T hinge moved less: its axis is undetermined
+  double centre_range_rad = 10.0 * kDegree;   ///< T hinge moved less: the centre needs both
+  double still_rad = 2.0 * kDegree;           ///< every hinge moved less: determines nothing
+  double centre_sigma_m = 5e-3;               ///< centre (S, T) or axis line (R) σ above this
+  double axis_sigma_rad = 5.0 * kDegree;      ///< axis direction σ above this
+  double gimbal_margin_rad = 10.0 * kDegree;  ///< S: closer than this to gimbal lock
+};
+
+/// The statements for one solved joint, in this order: an R joint's centre along its axis (always
+/// said: it is never observable); a joint that barely moved (every hinge under `still_rad`, which
+/// replaces the per-hinge statements); each R/T hinge that moved under `axis_range_rad`; a T joint
+/// with a hinge under `centre_range_rad`; a centre (S, T) or axis line (R) with σ over
+/// `centre_sigma_m`; an axis direction with σ over `axis_sigma_rad`; structure directions with no
+/// information at all; an S decomposition within `gimbal_margin_rad` of gimbal lock.
+std::vector<std::string> ObservabilityStatements(const JointSolution& solution,
+                                                 const ObservabilityThresholds& thresholds = {});
+
+}  // namespace humsynth::synth
