@@ -100,6 +100,9 @@ int main(int argc, char** argv) {
   synth_cmd->add_option("--loss", synth.joint.loss, "none, huber or cauchy")->capture_default_str();
   synth_cmd->add_option("--loss-scale", synth.joint.loss_scale, "where the robust loss starts")
       ->capture_default_str();
+  synth_cmd->add_flag("--compare-topologies", synth.compare_topologies,
+                      "also fit every tracked joint as rigid, R, T and S and compare their errors "
+                      "(topologies.json)");
   synth_cmd->add_option("-o,--output", synth.output, "output folder")->required();
 
   try {

@@ -5,6 +5,7 @@
 #include <humsynth/synth/marker_capture.h>
 #include <humsynth/synth/marker_set.h>
 #include <humsynth/synth/segment_fit.h>
+#include <humsynth/synth/topology_comparison.h>
 
 #include <algorithm>
 #include <cctype>
@@ -19,6 +20,32 @@ bool IsBvh(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
   return e == ".bvh";
+}
+
+// Each joint's uncertainty and the statements of what its motion could not determine.
+void LogObservability(const synth::Skeleton& skeleton, std::ostream& log) {
+  constexpr double kDeg = 180.0 / M_PI;
+  char line[256];
+  for (const synth::SkeletonJoint& j : skeleton.joints) {
+    if (!j.uncertainty) continue;
+    const synth::JointUncertainty& u = *j.uncertainty;
+    std::string text = "uncertainty: " + j.name + ":";
+    if (j.type == synth::JointType::kRevolute) {
+      std::snprintf(line, sizeof line, " axis line ±%.3f mm", 1e3 * u.line_m);
+    } else {
+      std::snprintf(line, sizeof line, " centre ±%.3f mm", 1e3 * u.centre_m);
+    }
+    text += line;
+    const std::vector<std::string> hinges = j.joint().hingeNames();
+    for (std::size_t k = 0; k < u.axes_rad.size() && k < hinges.size(); ++k) {
+      std::snprintf(line, sizeof line, ", axis %s ±%.3f°", hinges[k].c_str(), kDeg * u.axes_rad[k]);
+      text += line;
+    }
+    log << text << "\n";
+    for (const std::string& statement : j.observability) {
+      log << "observability: " << j.name << ": " << statement << "\n";
+    }
+  }
 }
 
 }  // namespace
@@ -86,6 +113,17 @@ void RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log)
                 static_cast<int>(result.skeleton.joints.size()), result.skeleton.dof(),
                 frames.frame_count, result.seconds, options.output.c_str());
   out << line;
+  LogObservability(result.skeleton, log);
+
+  if (options.compare_topologies) {
+    const synth::TopologyComparison comparison =
+        synth::CompareTopologies(frames, options.joint, synthesis.topology);
+    for (const std::string& message : comparison.messages) log << "topologies: " << message << "\n";
+    synth::WriteTopologyComparison((dir / "topologies.json").string(), comparison);
+    out << "\nevery joint fitted as each type (errors over its frames):\n"
+        << synth::TopologyComparisonTable(comparison) << "wrote " << options.output
+        << "/topologies.json\n";
+  }
 }
 
 }  // namespace humsynth::app

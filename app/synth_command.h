@@ -26,10 +26,13 @@ struct SynthOptions {
   std::string topology;  ///< topology file; empty: the paper's
   synth::JointSynthesisOptions joint;
   std::string output;
+  /// Also fit every tracked joint as rigid, R, T and S: topologies.json and a table.
+  bool compare_topologies = false;
 };
 
 /// `humsynth synth`: writes skeleton.json, trajectory.csv and segments.csv into the output folder
-/// and prints a per-joint summary to `out`, notes to `log`.
+/// and prints a per-joint summary to `out`; notes, each joint's uncertainty and what its motion
+/// could not determine to `log`. With `compare_topologies` also topologies.json and its table.
 void RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log);
 
 }  // namespace humsynth::app

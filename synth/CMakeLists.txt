@@ -37,6 +37,7 @@ humsynth_add_library(synth
     src/trajectory.cc
     src/two_marker_segments.cc
     src/segment_frames.cc
+    src/topology_comparison.cc
     src/trc.cc
   PUBLIC_LIBS Eigen3::Eigen
   PRIVATE_LIBS nlohmann_json::nlohmann_json Ceres::ceres

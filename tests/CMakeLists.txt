@@ -22,6 +22,7 @@ humsynth_add_test(synth_test
     synth/shared_segment_frames_test.cc
     synth/skeleton_synthesis_test.cc
     synth/skeleton_test.cc
+    synth/topology_comparison_test.cc
     synth/trc_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)
 

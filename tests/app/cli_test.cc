@@ -124,6 +124,20 @@ TEST(Cli, SynthWritesTheDesignedFiles) {
   EXPECT_THAT(bad.output, HasSubstr("absent.json"));
 }
 
+TEST(Cli, SynthSaysWhatTheDataCannotTellAndComparesTopologies) {
+  const std::string dir = TempDir("topologies");
+  ASSERT_EQ(RunHumsynth("generate --motion rom --frames 120 -o " + dir + "/in").status, 0);
+  const CommandResult run =
+      RunHumsynth("synth " + dir + "/in/capture.c3d --compare-topologies -o " + dir + "/out");
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("uncertainty: shoulder_l: centre ±"));
+  EXPECT_THAT(run.output, HasSubstr("observability: wrist_l: the centre along the hinge axis is "
+                                    "never observable"));
+  EXPECT_THAT(run.output, HasSubstr("every joint fitted as each type"));
+  EXPECT_THAT(run.output, HasSubstr("shoulder_l  S"));
+  EXPECT_EQ(std::system(("test -s " + dir + "/out/topologies.json").c_str()), 0);
+}
+
 TEST(Cli, BadInputExitsWithTwoAndNamesTheFile) {
   const std::string dir = TempDir("bad");
   ASSERT_EQ(
