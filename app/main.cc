@@ -113,6 +113,9 @@ int main(int argc, char** argv) {
       ->add_option("--repeats", synth.repeats,
                    "the paper's repeated synthesis: average over N interleaved subsets")
       ->capture_default_str();
+  synth_cmd->add_flag("--compare-topologies", synth.compare_topologies,
+                      "also fit every tracked joint as rigid, R, T and S and compare their errors "
+                      "(topologies.json)");
   synth_cmd->add_option("-o,--output", synth.output, "output folder")->required();
 
   try {

@@ -26,6 +26,7 @@ humsynth_add_library(synth
     src/joint_estimate.cc
     src/joint_ik.cc
     src/joint_models.cc
+    src/joint_observability.cc
     src/joint_synthesis.cc
     src/marker_capture.cc
     src/marker_capture_reader.cc
@@ -38,6 +39,7 @@ humsynth_add_library(synth
     src/trajectory.cc
     src/two_marker_segments.cc
     src/segment_frames.cc
+    src/topology_comparison.cc
     src/trc.cc
   PUBLIC_LIBS Eigen3::Eigen
   PRIVATE_LIBS nlohmann_json::nlohmann_json Ceres::ceres

@@ -15,6 +15,7 @@ humsynth_add_test(synth_test
     synth/error_metric_test.cc
     synth/joint_estimate_test.cc
     synth/joint_models_test.cc
+    synth/joint_observability_test.cc
     synth/joint_synthesis_test.cc
     synth/marker_set_test.cc
     synth/performer_test.cc
@@ -22,6 +23,7 @@ humsynth_add_test(synth_test
     synth/shared_segment_frames_test.cc
     synth/skeleton_synthesis_test.cc
     synth/skeleton_test.cc
+    synth/topology_comparison_test.cc
     synth/trc_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)
 
