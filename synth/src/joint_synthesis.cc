@@ -80,6 +80,20 @@ struct RevoluteResidual {
   }
 };
 
+// Ceres' tolerances are all relative, so exact data (BVH joints, noise-free tests) keep iterating
+// on rounding noise; stop once the mean squared residual per coefficient is at double rounding
+// level (1e-28, i.e. residuals of ~1e-14).
+class ExactFitCallback : public ceres::IterationCallback {
+ public:
+  explicit ExactFitCallback(std::size_t residuals) : floor_(0.5 * 1e-28 * residuals) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+    return summary.cost <= floor_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  double floor_;
+};
+
 std::unique_ptr<ceres::LossFunction> MakeLoss(const JointSynthesisOptions& options) {
   if (options.loss == "huber") return std::make_unique<ceres::HuberLoss>(options.loss_scale);
   if (options.loss == "cauchy") return std::make_unique<ceres::CauchyLoss>(options.loss_scale);
@@ -413,10 +427,13 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     solver.num_threads = 1;
     solver.logging_type = ceres::SILENT;
     solver.minimizer_progress_to_stdout = false;
+    ExactFitCallback exact_fit(8 * n);
+    solver.callbacks.push_back(&exact_fit);
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
 
-    out.report.converged = summary.termination_type == ceres::CONVERGENCE;
+    out.report.converged = summary.termination_type == ceres::CONVERGENCE ||
+                           summary.termination_type == ceres::USER_SUCCESS;
     out.report.iterations = static_cast<int>(summary.iterations.size()) - 1;
     out.report.initial_cost = summary.initial_cost;
     out.report.final_cost = summary.final_cost;
