@@ -232,6 +232,7 @@ JointEstimate EstimateJoint(const std::string& name, JointType type, const Joint
       type == JointType::kRigid ? prior : EstimateCentre(motion.relative, prior);
   const int dof = estimate.joint.dof();
   estimate.angles.resize(motion.relative.size() * dof);
+  if (dof == 0) return estimate;  // a rigid joint has no angles (and &angles[0] would be UB)
   for (std::size_t i = 0; i < motion.relative.size(); ++i) {
     EstimateAngles(estimate.joint, motion.relative[i].real(), &estimate.angles[i * dof]);
     // Continuity: each hinge stays within π of its previous value (no 2π jumps).

@@ -147,7 +147,7 @@ JointSolution FitJoint(const std::string& name, JointType type, const JointMotio
           : Eigen::Vector3d::Zero();
   out.frames = motion.frames;
   out.angles.assign(motion.relative.size() * dof, 0.0);
-  for (std::size_t i = 0; i < motion.relative.size(); ++i) {
+  for (std::size_t i = 0; dof > 0 && i < motion.relative.size(); ++i) {
     SolveJointAngles(out.joint, motion.relative[i], i ? &out.angles[(i - 1) * dof] : nullptr,
                      &out.angles[i * dof], ik, o);
   }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <humsynth/synth/dual_quaternion.h>
+#include <humsynth/synth/input_error.h>
 
 #include <Eigen/Geometry>
 #include <cstdlib>
@@ -24,12 +25,12 @@ inline std::filesystem::path SharedDir() {
 }
 
 /// Skips the current test, saying why, when the shared captures are absent.
-#define HUMSYNTH_REQUIRE_SHARED_MOCAP()                                                        \
-  do {                                                                                         \
-    if (::humsynth::testing::SharedDir().empty()) {                                            \
+#define HUMSYNTH_REQUIRE_SHARED_MOCAP()                                                         \
+  do {                                                                                          \
+    if (::humsynth::testing::SharedDir().empty()) {                                             \
       GTEST_SKIP() << "../shared/mocap is not beside this clone (set HUMSYNTH_SHARED_DIR to a " \
-                      "folder holding mocap/); this test reads real captures and is skipped";  \
-    }                                                                                          \
+                      "folder holding mocap/); this test reads real captures and is skipped";   \
+    }                                                                                           \
   } while (false)
 
 /// Every random sample in the suite comes from this seed, so a failure reproduces exactly.
@@ -103,6 +104,25 @@ template <typename A, typename B>
   out << "difference " << diff << " > " << tol << "\n  actual:   " << actual.transpose()
       << "\n  expected: " << expected.transpose();
   return ::testing::AssertionFailure() << out.str();
+}
+
+/// Expects `call()` to throw an InputError whose message holds every piece of `parts`.
+template <typename Call>
+::testing::AssertionResult ThrowsInputErrorWith(Call&& call,
+                                                const std::vector<std::string>& parts) {
+  try {
+    call();
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    for (const std::string& part : parts) {
+      if (message.find(part) == std::string::npos) {
+        return ::testing::AssertionFailure()
+               << "message \"" << message << "\" lacks \"" << part << "\"";
+      }
+    }
+    return ::testing::AssertionSuccess() << message;
+  }
+  return ::testing::AssertionFailure() << "no InputError";
 }
 
 /// Coefficient-wise: ‖a − b‖ ≤ tol over the 8 coefficients.

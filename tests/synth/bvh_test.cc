@@ -154,19 +154,8 @@ TEST(BvhReader, GuessesTheLengthUnitFromStandingHeightAndNotesIt) {
 
 ::testing::AssertionResult ThrowsInputError(const std::string& text,
                                             const std::vector<std::string>& parts) {
-  try {
-    ParseBvh(text, "/data/bad.bvh", 1.0);
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts) {
-      if (message.find(part) == std::string::npos) {
-        return ::testing::AssertionFailure()
-               << "message \"" << message << "\" lacks \"" << part << "\"";
-      }
-    }
-    return ::testing::AssertionSuccess() << message;
-  }
-  return ::testing::AssertionFailure() << "no InputError";
+  return humsynth::testing::ThrowsInputErrorWith([&] { ParseBvh(text, "/data/bad.bvh", 1.0); },
+                                                 parts);
 }
 
 /// kArm with the first occurrence of `from` replaced by `to`.

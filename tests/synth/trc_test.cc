@@ -42,19 +42,7 @@ std::string SmallTrc(const std::string& rows = "", const std::string& header_val
 /// Expects ParseTrc(text) to throw an InputError whose message holds every piece of `parts`.
 ::testing::AssertionResult ThrowsInputError(const std::string& text,
                                             const std::vector<std::string>& parts) {
-  try {
-    ParseTrc(text, "/data/bad.trc");
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts) {
-      if (message.find(part) == std::string::npos) {
-        return ::testing::AssertionFailure()
-               << "message \"" << message << "\" lacks \"" << part << "\"";
-      }
-    }
-    return ::testing::AssertionSuccess() << message;
-  }
-  return ::testing::AssertionFailure() << "no InputError";
+  return humsynth::testing::ThrowsInputErrorWith([&] { ParseTrc(text, "/data/bad.trc"); }, parts);
 }
 
 MarkerCapture SampleCapture() {
