@@ -37,6 +37,13 @@ Eigen::Vector3d EulerXyz(const Eigen::Matrix3d& r) {
 
 }  // namespace
 
+std::string TooFewSamplesMessage(const std::string& name, const std::string& parent,
+                                 const std::string& child, const JointMotion& motion) {
+  if (motion.relative.size() >= 3) return {};
+  return name + ": left out, " + parent + " and " + child + " are tracked together in only " +
+         std::to_string(motion.relative.size()) + " frames";
+}
+
 JointMotion RelativeJointMotion(const SegmentFrames& frames, const std::string& parent,
                                 const std::string& child) {
   const SegmentTrack* p = frames.find(parent);

@@ -243,10 +243,9 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
     }
     const JointType type = options.topology.typeOf(def);
     const JointMotion motion = RelativeJointMotion(frames, def.parent, def.child);
-    if (motion.relative.size() < 3) {
-      out.messages.push_back(def.name + ": left out, " + def.parent + " and " + def.child +
-                             " are tracked together in only " +
-                             std::to_string(motion.relative.size()) + " frames");
+    if (std::string why = TooFewSamplesMessage(def.name, def.parent, def.child, motion);
+        !why.empty()) {
+      out.messages.push_back(std::move(why));
       continue;
     }
     JointSolution solution = FitJoint(def.name, type, motion, options, out.messages);

@@ -39,10 +39,9 @@ TopologyComparison CompareTopologies(const SegmentFrames& frames,
       continue;
     }
     const JointMotion motion = RelativeJointMotion(frames, def.parent, def.child);
-    if (motion.relative.size() < 3) {
-      out.messages.push_back(def.name + ": left out, " + def.parent + " and " + def.child +
-                             " are tracked together in only " +
-                             std::to_string(motion.relative.size()) + " frames");
+    if (std::string why = TooFewSamplesMessage(def.name, def.parent, def.child, motion);
+        !why.empty()) {
+      out.messages.push_back(std::move(why));
       continue;
     }
     JointTopologyComparison joint;

@@ -25,6 +25,11 @@ struct JointMotion {
   Eigen::Vector3d child_origin = Eigen::Vector3d::Zero();
 };
 
+/// Empty when `motion` holds enough samples (3) to solve joint `name` between `parent` and
+/// `child`; otherwise the plain-words message saying why the joint is left out.
+std::string TooFewSamplesMessage(const std::string& name, const std::string& parent,
+                                 const std::string& child, const JointMotion& motion);
+
 /// Throws std::invalid_argument when either segment is missing from `frames`.
 JointMotion RelativeJointMotion(const SegmentFrames& frames, const std::string& parent,
                                 const std::string& child);
