@@ -482,6 +482,7 @@ Performer GeneratePerformer(const PerformerOptions& options) {
       c.sta.push_back(directions);
     }
     c.centroid /= kMarkersPerSegment;
+    truth.frame_sites[name] = DualQuaterniond::FromTranslation(c.centroid);
     out.marker_set.segments.emplace_back(name, labels);
     clusters.push_back(std::move(c));
   }

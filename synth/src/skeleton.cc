@@ -13,6 +13,12 @@ using Json = nlohmann::ordered_json;
 
 Json Vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
+Json Pose(const DualQuaterniond& pose) {
+  const Eigen::Quaterniond& q = pose.rotation();
+  return Json{{"position", Vec(pose.translation())},
+              {"quaternion", Json::array({q.w(), q.x(), q.y(), q.z()})}};
+}
+
 Json Pair(const ErrorPair& e) { return Json{{"rms", e.rms}, {"max", e.max}}; }
 
 // Reading with messages that name the field: "skeleton.json: joints[3].center: expected ...".
@@ -40,6 +46,17 @@ class Reader {
   Eigen::Vector3d Vector(const Json& v, const std::string& where) const {
     if (!v.is_array() || v.size() != 3) Fail(where, "expected [x, y, z]");
     return {Number(v[0], where + "[0]"), Number(v[1], where + "[1]"), Number(v[2], where + "[2]")};
+  }
+  DualQuaterniond Pose(const Json& v, const std::string& where) const {
+    const Eigen::Vector3d p = Vector(Field(v, "position", where), where + ".position");
+    const Json& q = Field(v, "quaternion", where);
+    if (!q.is_array() || q.size() != 4) Fail(where + ".quaternion", "expected [qw, qx, qy, qz]");
+    const std::string w = where + ".quaternion";
+    const Eigen::Quaterniond r(Number(q[0], w + "[0]"), Number(q[1], w + "[1]"),
+                               Number(q[2], w + "[2]"), Number(q[3], w + "[3]"));
+    // Unit within what 17 written digits and a hand edit keep; normalised after.
+    if (std::abs(r.norm() - 1.0) > 1e-6) Fail(w, "expected a unit quaternion");
+    return DualQuaterniond::FromRotationTranslation(r.normalized(), p);
   }
   ErrorPair Errors(const Json& v, const std::string& where) const {
     return {Number(Field(v, "rms", where), where + ".rms"),
@@ -82,7 +99,11 @@ std::string SkeletonToJson(const Skeleton& skeleton) {
                             {"time", skeleton.reference_time_s}};
   doc["segments"] = Json::array();
   for (const SegmentDef& s : skeleton.segments) {
-    doc["segments"].push_back({{"name", s.name}, {"parent", s.parent}});
+    Json segment{{"name", s.name}, {"parent", s.parent}};
+    if (auto site = skeleton.frame_sites.find(s.name); site != skeleton.frame_sites.end()) {
+      segment["frame"] = Pose(site->second);
+    }
+    doc["segments"].push_back(std::move(segment));
   }
   doc["joints"] = Json::array();
   for (const SkeletonJoint& j : skeleton.joints) {
@@ -138,6 +159,10 @@ Skeleton ParseSkeleton(const std::string& text, const std::string& path) {
     const std::string where = "segments[" + std::to_string(i) + "]";
     skeleton.segments.push_back(
         {r.String(segments[i], "name", where), r.String(segments[i], "parent", where)});
+    if (segments[i].contains("frame")) {
+      skeleton.frame_sites[skeleton.segments.back().name] =
+          r.Pose(segments[i]["frame"], where + ".frame");
+    }
   }
   const Json& joints = r.Field(doc, "joints", "top level");
   if (!joints.is_array()) r.Fail("joints", "expected a list");

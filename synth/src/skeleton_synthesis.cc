@@ -221,6 +221,13 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
   skeleton.reference_frame = frames.reference_frame;
   skeleton.reference_time_s = frames.rate_hz > 0 ? frames.reference_frame / frames.rate_hz : 0.0;
   skeleton.segments.push_back({"pelvis", ""});
+  auto add_site = [&](const std::string& segment) {
+    const SegmentTrack* track = frames.find(segment);
+    if (track->tracked[frames.reference_frame]) {
+      skeleton.frame_sites[segment] = track->pose[frames.reference_frame];
+    }
+  };
+  add_site("pelvis");
   auto in_skeleton = [&](const std::string& segment) {
     for (const SegmentDef& s : skeleton.segments) {
       if (s.name == segment) return true;
@@ -273,6 +280,7 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
     }
     skeleton.joints.push_back(std::move(joint));
     skeleton.segments.push_back({def.child, def.parent});
+    add_site(def.child);
     out.solutions.push_back(std::move(solution));
   }
 

@@ -69,6 +69,30 @@ TEST(Skeleton, UncertaintyRoundTripsAndIsOptional) {
   }
 }
 
+TEST(Skeleton, FrameSitesRoundTripAndBadOnesAreNamed) {
+  Skeleton s = Truth();
+  ASSERT_EQ(s.frame_sites.size(), 15u);  // the generator knows every segment's true frame
+  s.frame_sites["thigh_l"] = DualQuaterniond::FromRotationTranslation(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d(0.6, 0.0, 0.8))),
+      Eigen::Vector3d(0.1, 0.12, 0.7));
+  const Skeleton back = ParseSkeleton(SkeletonToJson(s), "skeleton.json");
+  ASSERT_EQ(back.frame_sites.size(), 15u);
+  const DualQuaterniond& a = s.frame_sites["thigh_l"];
+  const DualQuaterniond& b = back.frame_sites.at("thigh_l");
+  EXPECT_EQ(b.translation(), a.translation());  // 17 digits; normalising a unit quaternion
+  EXPECT_NEAR((b.rotation().coeffs() - a.rotation().coeffs()).norm(), 0.0, 1e-15);  // rounds
+  auto doc = nlohmann::json::parse(SkeletonToJson(s));
+  doc["segments"][4]["frame"]["quaternion"] = {1.0, 0.5, 0.0, 0.0};
+  try {
+    ParseSkeleton(doc.dump(), "sk.json");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("sk.json: segments[4].frame.quaternion: expected a unit"));
+  }
+  doc["segments"][4].erase("frame");
+  EXPECT_EQ(ParseSkeleton(doc.dump(), "sk.json").frame_sites.size(), 14u);  // optional
+}
+
 TEST(Skeleton, FollowsTheDesignedFormat) {
   const auto doc = nlohmann::json::parse(SkeletonToJson(Truth()));
   EXPECT_EQ(doc["format"], "humsynth.skeleton/1");

@@ -6,6 +6,7 @@
 #include <humsynth/synth/body_model.h>
 #include <humsynth/synth/joint_models.h>
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -76,6 +77,11 @@ struct Skeleton {
   double reference_time_s = 0.0;
   std::vector<SegmentDef> segments;   ///< the segments it covers, parents first
   std::vector<SkeletonJoint> joints;  ///< in MJCF order (DefaultJoints() order)
+  /// Where each segment's captured frame (the MJCF site `<segment>_frame`) sits in the world when
+  /// every hinge is at zero: world ← segment frame. Near the segment's reference origin with
+  /// identity rotation; the small offset is what synthesis found the reference frame's own noise
+  /// to be. Segments absent here are placed at their joint centre by readers that need a site.
+  std::map<std::string, DualQuaterniond> frame_sites;
 
   const SkeletonJoint* find(const std::string& name) const;
   /// Hinge names of all joints in MJCF order (the trajectory.csv columns).
