@@ -28,6 +28,7 @@ humsynth_add_library(synth
     src/joint_models.cc
     src/joint_observability.cc
     src/joint_synthesis.cc
+    src/reference_pose.cc
     src/marker_capture.cc
     src/marker_capture_reader.cc
     src/marker_set.cc

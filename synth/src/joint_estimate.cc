@@ -58,6 +58,7 @@ JointMotion RelativeJointMotion(const SegmentFrames& frames, const std::string& 
   const DualQuaterniond c_ref_inv = c->pose[ref].conjugate();
   motion.parent_origin = p->pose[ref].translation();
   motion.child_origin = c->pose[ref].translation();
+  motion.reference_frame = ref;
   for (int f = 0; f < frames.frame_count; ++f) {
     if (!p->tracked[f] || !c->tracked[f]) continue;
     const DualQuaterniond pp = p->pose[f] * p_ref_inv;

@@ -5,30 +5,13 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "internal/joint_displacement.h"
+
 namespace humsynth::synth {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 using Jet = ceres::Jet<double, 3>;
-
-// The joint's displacement at angles θ, differentiable in θ (centre and axes are constants).
-DualQuaternion<Jet> Model(const Joint& joint, const Jet* theta) {
-  const Vector3<Jet> c = joint.center.cast<Jet>();
-  switch (joint.type) {
-    case JointType::kRevolute:
-      return RevoluteDisplacement(c, Vector3<Jet>(joint.axes[0].cast<Jet>()), theta[0]);
-    case JointType::kUniversal:
-      return UniversalDisplacement(c, Vector3<Jet>(joint.axes[0].cast<Jet>()),
-                                   Vector3<Jet>(joint.axes[1].cast<Jet>()), theta[0], theta[1]);
-    case JointType::kSpherical:
-      return SphericalDisplacement(
-          c, Vector3<Jet>(joint.axes[0].cast<Jet>()), Vector3<Jet>(joint.axes[1].cast<Jet>()),
-          Vector3<Jet>(joint.axes[2].cast<Jet>()), theta[0], theta[1], theta[2]);
-    case JointType::kRigid:
-      break;
-  }
-  return DualQuaternion<Jet>::Identity();
-}
 
 }  // namespace
 
@@ -39,23 +22,28 @@ void SolveJointAngles(const Joint& joint, const DualQuaterniond& relative, const
   // Work about `point`, as the structure fit does.
   Joint local = joint;
   local.center -= point;
-  const DualQuaterniond x =
-      DualQuaterniond::FromTranslation(-point) * relative * DualQuaterniond::FromTranslation(point);
-  EstimateAngles(local, x.real(), angles);
+  const DualQuaterniond to_local = DualQuaterniond::FromTranslation(-point);
+  const DualQuaterniond from_local = DualQuaterniond::FromTranslation(point);
+  const DualQuaterniond x = to_local * relative * from_local;
+  const DualQuaterniond offset = to_local * options.offset * from_local;
+  const DualQuaternion<Jet> offset_jet = offset.cast<Jet>();
+  // The closed-form start decomposes X·K⁻¹, the motion the hinges alone make.
+  EstimateAngles(local, (x * offset.inverse()).real(), angles);
   if (previous) {
     for (int k = 0; k < dof; ++k)
       angles[k] += 2 * kPi * std::round((previous[k] - angles[k]) / (2 * kPi));
   }
   // J(θ + 2π) = −J(θ): compare against the data's sign that matches the start.
   Eigen::Matrix<double, 8, 1> data = x.vector8();
-  if (local.displacement(angles).vector8().dot(data) < 0) data = -data;
+  if ((local.displacement(angles) * offset).vector8().dot(data) < 0) data = -data;
   Eigen::Matrix<double, 8, 1> weight;
   weight << 1, 1, 1, 1, options.dual_weight, options.dual_weight, options.dual_weight,
       options.dual_weight;
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     Jet theta[3];
     for (int k = 0; k < dof; ++k) theta[k] = Jet(angles[k], k);
-    const Eigen::Matrix<Jet, 8, 1> m = Model(local, theta).vector8();
+    const Eigen::Matrix<Jet, 8, 1> m =
+        (internal::DisplacementAt(local, theta) * offset_jet).vector8();
     Eigen::Matrix<double, 8, 3> jac = Eigen::Matrix<double, 8, 3>::Zero();
     Eigen::Matrix<double, 8, 1> r;
     for (int i = 0; i < 8; ++i) {

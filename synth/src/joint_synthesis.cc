@@ -3,6 +3,7 @@
 #include <ceres/rotation.h>
 #include <humsynth/synth/error_metric.h>
 #include <humsynth/synth/input_error.h>
+#include <humsynth/synth/joint_ik.h>
 #include <humsynth/synth/joint_synthesis.h>
 
 #include <Eigen/Eigenvalues>
@@ -30,6 +31,35 @@ Vector3<T> Cast(const Eigen::Vector3d& v) {
   return v.cast<T>();
 }
 
+// The child's constant offset K (local coordinates) from the rotation vector ω it turns by and
+// its translation k[3..5]. Only the part of the turn the angles cannot absorb is kept (see
+// OffsetRotation): the rest would be a gauge freedom that lets the axes drift, e.g. a T joint's
+// turn of K about g1 trades one for one against g2 turning about g1.
+template <typename T>
+DualQuaternion<T> Offset(const Vector3<T>& omega, const T* k) {
+  T q[4];
+  ceres::AngleAxisToQuaternion(omega.data(), q);
+  return DualQuaternion<T>::FromRotationTranslation(Eigen::Quaternion<T>(q[0], q[1], q[2], q[3]),
+                                                    Vector3<T>(k[3], k[4], k[5]));
+}
+
+// The observable part of the offset's turn: none for S (any turn about the centre is a change of
+// the angles), the turn about g1 × g2 for T, the turn across the axis for R.
+template <typename T>
+Vector3<T> OffsetRotation(JointType type, const T* k, const Vector3<T>& g1, const Vector3<T>& g2) {
+  const Vector3<T> omega(k[0], k[1], k[2]);
+  switch (type) {
+    case JointType::kUniversal: {
+      const Vector3<T> n = g1.cross(g2);
+      return n * n.dot(omega);
+    }
+    case JointType::kRevolute:
+      return omega - g1 * g1.dot(omega);
+    default:
+      return Vector3<T>::Zero();
+  }
+}
+
 // S: structure is the centre (3); the triad is the fixed choice of ChooseSphericalTriad.
 struct SphericalResidual {
   Eigen::Matrix<double, 8, 1> data;
@@ -37,10 +67,11 @@ struct SphericalResidual {
   double dual_weight;
 
   template <typename T>
-  bool operator()(const T* c, const T* theta, T* r) const {
+  bool operator()(const T* c, const T* k, const T* theta, T* r) const {
     const Vector3<T> centre(c[0], c[1], c[2]);
     WriteResidual(SphericalDisplacement(centre, Cast<T>(axes[0]), Cast<T>(axes[1]),
-                                        Cast<T>(axes[2]), theta[0], theta[1], theta[2]),
+                                        Cast<T>(axes[2]), theta[0], theta[1], theta[2]) *
+                      Offset(Vector3<T>::Zero().eval(), k),
                   data, dual_weight, r);
     return true;
   }
@@ -54,13 +85,15 @@ struct UniversalResidual {
   double dual_weight;
 
   template <typename T>
-  bool operator()(const T* c, const T* q, const T* theta, T* r) const {
+  bool operator()(const T* c, const T* q, const T* k, const T* theta, T* r) const {
     const Vector3<T> centre(c[0], c[1], c[2]);
     Vector3<T> g1, g2;
     const Vector3<T> a1 = Cast<T>(axes[0]), a2 = Cast<T>(axes[1]);
     ceres::UnitQuaternionRotatePoint(q, a1.data(), g1.data());
     ceres::UnitQuaternionRotatePoint(q, a2.data(), g2.data());
-    WriteResidual(UniversalDisplacement(centre, g1, g2, theta[0], theta[1]), data, dual_weight, r);
+    const Vector3<T> omega = OffsetRotation(JointType::kUniversal, k, g1, g2);
+    WriteResidual(UniversalDisplacement(centre, g1, g2, theta[0], theta[1]) * Offset(omega, k),
+                  data, dual_weight, r);
     return true;
   }
 };
@@ -72,12 +105,32 @@ struct RevoluteResidual {
   double dual_weight;
 
   template <typename T>
-  bool operator()(const T* line, const T* theta, T* r) const {
+  bool operator()(const T* line, const T* k, const T* theta, T* r) const {
     const Vector3<T> point(line[0], line[1], line[2]);
     const Vector3<T> direction(line[3], line[4], line[5]);
-    WriteResidual(RevoluteDisplacement(point, direction, theta[0]), data, dual_weight, r);
+    const Vector3<T> omega = OffsetRotation(JointType::kRevolute, k, direction, direction);
+    WriteResidual(RevoluteDisplacement(point, direction, theta[0]) * Offset(omega, k), data,
+                  dual_weight, r);
     return true;
   }
+};
+
+// OffsetRotation leaves some of the offset's parameters without any effect; a prior this weak
+// holds them at zero and is nothing beside the data elsewhere: its information λ² = 1e-8 against
+// at least 3 samples × ~0.25 per coefficient, so it moves the solution by ~1e-8 relative.
+class OffsetPrior : public ceres::SizedCostFunction<6, 6> {
+ public:
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    for (int k = 0; k < 6; ++k) residuals[k] = kWeight * parameters[0][k];
+    if (jacobians && jacobians[0]) {
+      for (int k = 0; k < 36; ++k) jacobians[0][k] = (k % 7 == 0) ? kWeight : 0.0;
+    }
+    return true;
+  }
+
+ private:
+  static constexpr double kWeight = 1e-4;
 };
 
 // Ceres' tolerances are all relative, so exact data (BVH joints, noise-free tests) keep iterating
@@ -181,6 +234,7 @@ struct StructureBlocks {
   std::vector<double*> blocks;  ///< ambient parameter blocks before the sample's angles
   std::vector<int> sizes;
   Eigen::MatrixXd tangent;  ///< ambient × tangent: d(ambient)/d(step) at the solution
+  int nuisance = 0;         ///< trailing tangent parameters to eliminate (the child's offset)
 };
 
 // The covariance of the structure's tangent step with the angles eliminated (JointUncertainty).
@@ -255,6 +309,19 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
     }
   }
   const double variance = weighted_squares / redundancy;
+  if (structure.nuisance > 0) {
+    // Marginalise the offset: H ← A − B·C⁺·Bᵀ and the reference term likewise, so what the
+    // offset absorbs (the child's reference noise) stays out of the structure's σ, and the
+    // offset's own gauge directions are never counted as undetermined structure.
+    const int m = p - structure.nuisance, k = structure.nuisance;
+    const Eigen::MatrixXd c_inverse = PseudoInverse(h.bottomRightCorner(k, k));
+    const Eigen::MatrixXd b = h.topRightCorner(m, k);
+    const Eigen::MatrixXd reduced = h.topLeftCorner(m, m) - b * c_inverse * b.transpose();
+    const Eigen::MatrixXd reduced_reference =
+        reference.topRows(m) - b * c_inverse * reference.bottomRows(k);
+    h = reduced;
+    reference = reduced_reference;
+  }
   const Eigen::MatrixXd h_inverse = PseudoInverse(h, &out.undetermined_directions);
   // Per-frame noise, white over the samples, averages down as σ²·H⁺ ...
   Eigen::MatrixXd covariance = variance * h_inverse;
@@ -324,11 +391,11 @@ void JointSynthesisOptions::Validate() const {
 
 JointErrors MeasureJointErrors(const Joint& joint, const std::vector<double>& angles,
                                const std::vector<DualQuaterniond>& relative,
-                               const Eigen::Vector3d& point) {
+                               const Eigen::Vector3d& point, const DualQuaterniond& offset) {
   ErrorStatistics dq, position, rotation;
   const int dof = joint.dof();
   for (std::size_t i = 0; i < relative.size(); ++i) {
-    const DualQuaterniond model = joint.displacement(dof ? &angles[i * dof] : nullptr);
+    const DualQuaterniond model = joint.displacement(dof ? &angles[i * dof] : nullptr) * offset;
     const DisplacementError e = CompareDisplacements(model, relative[i], point);
     dq.Add(e.dq);
     position.Add(e.position_m);
@@ -372,6 +439,9 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     if (type == JointType::kRevolute) {
       for (int k = 0; k < 3; ++k) line[3 + k] = initial.joint.axes[0][k];
     }
+    // K: the child's offset in local coordinates (rotation vector, translation), held at zero
+    // when the options ask for the paper's model X = J(θ).
+    double offset[6] = {0, 0, 0, 0, 0, 0};
     std::vector<SampleBlock> samples;
     samples.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -383,29 +453,32 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       const DualQuaterniond start_model = local.displacement(&out.angles[i * dof]);
       if (start_model.vector8().dot(x.vector8()) < 0) x = -x;
       double* theta = &out.angles[i * dof];
+      // With the offset model the reference sample, X = I by definition, is the one sample
+      // without the reference frame's error, so it would pull the fit; its angles follow below.
+      if (options.child_offset && motion.frames[i] == motion.reference_frame) continue;
       switch (type) {
         case JointType::kSpherical: {
           auto* cost =
-              new ceres::AutoDiffCostFunction<SphericalResidual, 8, 3, 3>(new SphericalResidual{
+              new ceres::AutoDiffCostFunction<SphericalResidual, 8, 3, 6, 3>(new SphericalResidual{
                   x.vector8(),
                   {initial.joint.axes[0], initial.joint.axes[1], initial.joint.axes[2]},
                   dual_weight});
-          problem.AddResidualBlock(cost, loss.get(), centre.data(), theta);
+          problem.AddResidualBlock(cost, loss.get(), centre.data(), offset, theta);
           samples.push_back({cost, theta, x});
           break;
         }
         case JointType::kUniversal: {
-          auto* cost =
-              new ceres::AutoDiffCostFunction<UniversalResidual, 8, 3, 4, 2>(new UniversalResidual{
+          auto* cost = new ceres::AutoDiffCostFunction<UniversalResidual, 8, 3, 4, 6, 2>(
+              new UniversalResidual{
                   x.vector8(), {initial.joint.axes[0], initial.joint.axes[1]}, dual_weight});
-          problem.AddResidualBlock(cost, loss.get(), centre.data(), rotation, theta);
+          problem.AddResidualBlock(cost, loss.get(), centre.data(), rotation, offset, theta);
           samples.push_back({cost, theta, x});
           break;
         }
         case JointType::kRevolute: {
-          auto* cost = new ceres::AutoDiffCostFunction<RevoluteResidual, 8, 6, 1>(
+          auto* cost = new ceres::AutoDiffCostFunction<RevoluteResidual, 8, 6, 6, 1>(
               new RevoluteResidual{x.vector8(), dual_weight});
-          problem.AddResidualBlock(cost, loss.get(), line, theta);
+          problem.AddResidualBlock(cost, loss.get(), line, offset, theta);
           samples.push_back({cost, theta, x});
           break;
         }
@@ -417,6 +490,11 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       problem.SetManifold(rotation, new ceres::QuaternionManifold);
     }
     if (type == JointType::kRevolute) problem.SetManifold(line, new ceres::LineManifold<3>);
+    if (options.child_offset) {
+      problem.AddResidualBlock(new OffsetPrior, nullptr, offset);
+    } else {
+      problem.SetParameterBlockConstant(offset);
+    }
 
     ceres::Solver::Options solver;
     solver.linear_solver_type = ceres::DENSE_SCHUR;  // angles eliminated frame by frame
@@ -470,6 +548,27 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
         break;
     }
 
+    {
+      Eigen::Vector3d g1 = Eigen::Vector3d::Zero(), g2 = Eigen::Vector3d::Zero();
+      // (The reference sample's angles are set below, once K is known.)
+      if (type == JointType::kUniversal) {
+        g1 = out.joint.axes[0];
+        g2 = out.joint.axes[1];
+      } else if (type == JointType::kRevolute) {
+        g1 = g2 = out.joint.axes[0];
+      }
+      const DualQuaterniond offset_local = Offset(OffsetRotation(type, offset, g1, g2), offset);
+      out.child_offset = from_local * offset_local * to_local;
+    }
+    for (std::size_t i = 0; options.child_offset && i < n; ++i) {
+      if (motion.frames[i] != motion.reference_frame) continue;
+      JointIkOptions ik;
+      ik.dual_weight = dual_weight;
+      ik.offset = out.child_offset;
+      SolveJointAngles(out.joint, motion.relative[i], i ? &out.angles[(i - 1) * dof] : nullptr,
+                       &out.angles[i * dof], ik, o);
+    }
+
     StructureBlocks structure;
     switch (type) {
       case JointType::kSpherical:
@@ -506,6 +605,18 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       case JointType::kRigid:
         break;
     }
+    // The offset's ambient parameters are its tangent ones; MeasureUncertainty eliminates them.
+    structure.blocks.push_back(offset);
+    structure.sizes.push_back(6);
+    const Eigen::MatrixXd own = structure.tangent;
+    structure.tangent = Eigen::MatrixXd::Zero(own.rows() + 6, own.cols() + 6);
+    structure.tangent.topLeftCorner(own.rows(), own.cols()) = own;
+    structure.tangent.bottomRightCorner(6, 6).setIdentity();
+    structure.nuisance = options.child_offset ? 6 : 0;
+    if (!options.child_offset) {
+      // A constant block carries no information: drop its columns from the tangent.
+      structure.tangent.conservativeResize(Eigen::NoChange, own.cols());
+    }
     std::array<Eigen::Vector3d, 2> axes_world = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     for (std::size_t k = 0; k < 2 && k < out.joint.axes.size(); ++k) {
       axes_world[k] = out.joint.axes[k];
@@ -515,7 +626,8 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
                            motion.parent_origin - o, motion.child_origin - o, dual_weight);
   }
 
-  out.errors = MeasureJointErrors(out.joint, out.angles, motion.relative, motion.child_origin);
+  out.errors = MeasureJointErrors(out.joint, out.angles, motion.relative, motion.child_origin,
+                                  out.child_offset);
   for (int k = 0; k < dof; ++k) {
     HingeRange range{out.joint.hingeNames()[k], 0.0, 0.0};
     for (std::size_t i = 0; i < n; ++i) {

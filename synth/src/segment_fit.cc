@@ -341,6 +341,8 @@ SegmentFrames FitClusters(const MarkerCapture& capture, const MarkerSet& set,
     const int n = static_cast<int>(c.points.size());
     a.resize(n);
     b.resize(n);
+    std::vector<Eigen::Vector3d> shape_sum(n, Eigen::Vector3d::Zero());
+    std::vector<int> shape_count(n, 0);
     for (int f = 0; f < frames; ++f) {
       int m = 0;
       for (int k = 0; k < n; ++k) {
@@ -356,6 +358,22 @@ SegmentFrames FitClusters(const MarkerCapture& capture, const MarkerSet& set,
           fit.rotation, fit.rotation * c.centroid + fit.translation);
       track.tracked[f] = 1;
       track.residual_m[f] = fit.rms_m;
+      if (f == reference) continue;  // the reference frame's own noise is what the mean removes
+      const Eigen::Quaterniond back = fit.rotation.conjugate();
+      for (int k = 0; k < n; ++k) {
+        if (!visible(f, c.points[k])) continue;
+        shape_sum[k] += back * (at(f, c.points[k]) - fit.translation);
+        ++shape_count[k];
+      }
+    }
+    track.marker_shape.resize(n);
+    track.reference_markers.resize(n);
+    for (int k = 0; k < n; ++k) {
+      track.marker_shape[k] =
+          shape_count[k] ? Eigen::Vector3d(shape_sum[k] / shape_count[k]) : c.reference[k];
+      track.reference_markers[k] = visible(reference, c.points[k])
+                                       ? at(reference, c.points[k])
+                                       : Eigen::Vector3d::Constant(kNaN);
     }
     out.segments.push_back(std::move(track));
   }

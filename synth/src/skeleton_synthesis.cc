@@ -11,6 +11,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "internal/reference_pose.h"
 #include "internal/text_format.h"
 
 namespace humsynth::synth {
@@ -43,6 +44,18 @@ int Interpolate(std::vector<double>& series, std::size_t stride, std::size_t off
     }
   }
   return filled;
+}
+
+// The observed range of each hinge, from the reference configuration (0) out.
+void RecomputeRanges(JointSolution& solution) {
+  const int dof = solution.joint.dof();
+  for (int k = 0; k < dof && k < static_cast<int>(solution.ranges.size()); ++k) {
+    solution.ranges[k].min = solution.ranges[k].max = 0.0;
+    for (std::size_t i = k; i < solution.angles.size(); i += dof) {
+      solution.ranges[k].min = std::min(solution.ranges[k].min, solution.angles[i]);
+      solution.ranges[k].max = std::max(solution.ranges[k].max, solution.angles[i]);
+    }
+  }
 }
 
 // Indices of the samples the structure is fitted to.
@@ -79,6 +92,7 @@ JointMotion Subset(const JointMotion& motion, const std::vector<std::size_t>& sa
   JointMotion out;
   out.parent_origin = motion.parent_origin;
   out.child_origin = motion.child_origin;
+  out.reference_frame = motion.reference_frame;
   for (std::size_t i : samples) {
     out.frames.push_back(motion.frames[i]);
     out.relative.push_back(motion.relative[i]);
@@ -147,18 +161,14 @@ JointSolution FitJoint(const std::string& name, JointType type, const JointMotio
           : Eigen::Vector3d::Zero();
   out.frames = motion.frames;
   out.angles.assign(motion.relative.size() * dof, 0.0);
+  ik.offset = out.child_offset;
   for (std::size_t i = 0; dof > 0 && i < motion.relative.size(); ++i) {
     SolveJointAngles(out.joint, motion.relative[i], i ? &out.angles[(i - 1) * dof] : nullptr,
                      &out.angles[i * dof], ik, o);
   }
-  out.errors = MeasureJointErrors(out.joint, out.angles, motion.relative, motion.child_origin);
-  for (int k = 0; k < dof; ++k) {
-    out.ranges[k].min = out.ranges[k].max = 0.0;
-    for (std::size_t i = 0; i < motion.relative.size(); ++i) {
-      out.ranges[k].min = std::min(out.ranges[k].min, out.angles[i * dof + k]);
-      out.ranges[k].max = std::max(out.ranges[k].max, out.angles[i * dof + k]);
-    }
-  }
+  out.errors = MeasureJointErrors(out.joint, out.angles, motion.relative, motion.child_origin,
+                                  out.child_offset);
+  RecomputeRanges(out);
   double seconds = 0.0;
   for (const JointSolution& s : solutions) seconds += s.report.seconds;
   out.report.seconds = seconds;
@@ -221,10 +231,14 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
   skeleton.reference_frame = frames.reference_frame;
   skeleton.reference_time_s = frames.rate_hz > 0 ? frames.reference_frame / frames.rate_hz : 0.0;
   skeleton.segments.push_back({"pelvis", ""});
+  // Each segment's captured-frame offset K_s in the world (P_s = D_s·K_s, with D_s the body's
+  // displacement): the pelvis' is the world's own definition; each child's follows from its
+  // joint's fit, K_c = K_p·J(θ*)·K, and turns its children's structure into the world.
+  std::map<std::string, DualQuaterniond> offsets{{"pelvis", DualQuaterniond::Identity()}};
   auto add_site = [&](const std::string& segment) {
     const SegmentTrack* track = frames.find(segment);
     if (track->tracked[frames.reference_frame]) {
-      skeleton.frame_sites[segment] = track->pose[frames.reference_frame];
+      skeleton.frame_sites[segment] = offsets.at(segment) * track->pose[frames.reference_frame];
     }
   };
   add_site("pelvis");
@@ -256,7 +270,6 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
       continue;
     }
     JointSolution solution = FitJoint(def.name, type, motion, options, out.messages);
-
     SkeletonJoint joint;
     joint.name = def.name;
     joint.type = type;
@@ -280,8 +293,42 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
     }
     skeleton.joints.push_back(std::move(joint));
     skeleton.segments.push_back({def.child, def.parent});
-    add_site(def.child);
     out.solutions.push_back(std::move(solution));
+  }
+
+  // The reference configuration from every segment's reference markers at once (the joints
+  // as pivots), then each joint's structure from its parent's captured frame into the world.
+  if (options.joint.child_offset) {
+    std::vector<internal::ReferenceLink> links;
+    for (const JointSolution& solution : out.solutions) {
+      const SkeletonJoint& joint = skeleton.joints[links.size()];
+      int parent = -1;
+      for (std::size_t j = 0; j < links.size(); ++j) {
+        if (skeleton.joints[j].child == joint.parent) parent = static_cast<int>(j);
+      }
+      links.push_back({parent, solution.joint, solution.child_offset, frames.find(joint.child)});
+    }
+    const std::vector<std::vector<double>> theta_star = internal::ReferenceAngles(links);
+    for (std::size_t j = 0; j < out.solutions.size(); ++j) {
+      JointSolution& solution = out.solutions[j];
+      internal::MoveAngleZero(theta_star[j], solution.joint, solution.angles,
+                              solution.child_offset);
+      RecomputeRanges(solution);
+    }
+  }
+  for (std::size_t j = 0; j < out.solutions.size(); ++j) {
+    JointSolution& solution = out.solutions[j];
+    SkeletonJoint& joint = skeleton.joints[j];
+    const DualQuaterniond parent_offset = offsets.at(joint.parent);
+    offsets[joint.child] = parent_offset * solution.child_offset;
+    solution.joint.center = parent_offset.transformPoint(solution.joint.center);
+    for (Eigen::Vector3d& axis : solution.joint.axes) {
+      axis = (parent_offset.rotation() * axis).normalized();
+    }
+    joint.center = solution.joint.center;
+    joint.axes = solution.joint.axes;
+    joint.hinge_ranges = solution.ranges;
+    add_site(joint.child);
   }
 
   // Trajectories for every capture frame.

@@ -71,23 +71,36 @@ TEST(SolveJoint, NoiseFreeMotionGivesTheTruth) {
   }
 }
 
-TEST(SolveJoint, NoisyRangeOfMotionCentresWithinThreeMillimetres) {
-  // 1 mm marker noise, 1,200 frames of rom: the issue asks for S centres within 3 mm. (Its second
-  // bound, R and T axes within 1°, is not met yet: the noise of the one reference frame becomes a
-  // constant offset of each segment frame, 1.5–2.4° on the smallest clusters; see the issue note.)
+TEST(SolveJoint, ChildOffsetAbsorbsAConstantReferenceError) {
+  // Exact motions seen through a constant error of the child's reference pose, X = J(θ)·E:
+  // the paper's model must bend its structure to explain E, the offset model fits it exactly
+  // (to the solver's tolerance) and keeps the structure. E is 1° and 2 mm, the size of one
+  // frame's pose noise on a small cluster.
   PerformerOptions options;
   options.motion = PerformerMotion::kRom;
-  options.frames = 1200;
-  options.noise_mm = 1.0;
+  options.frames = 300;
   const Performer p = GeneratePerformer(options);
-  const SegmentFrames frames = FitSegmentFrames(p.markers, p.marker_set);
-  for (const SkeletonJoint& truth : p.truth.joints) {
-    if (truth.type != JointType::kSpherical) continue;
-    SCOPED_TRACE(truth.name);
-    const JointSolution s = Solve(truth, frames);
-    EXPECT_TRUE(s.report.converged) << s.report.message;
-    EXPECT_LE((s.joint.center - truth.center).norm(), 3e-3);
-  }
+  const SkeletonJoint& truth = *p.truth.find("knee_l");
+  JointMotion motion = RelativeJointMotion(p.true_segments, truth.parent, truth.child);
+  const Eigen::Vector3d pivot = motion.child_origin;
+  const DualQuaterniond error =
+      DualQuaterniond::FromTranslation(pivot + Eigen::Vector3d(0.002, 0.0, 0.0)) *
+      DualQuaterniond::FromRotation(
+          Eigen::Quaterniond(Eigen::AngleAxisd(kDeg, Eigen::Vector3d(0.6, 0.0, 0.8)))) *
+      DualQuaterniond::FromTranslation(-pivot);
+  for (DualQuaterniond& x : motion.relative) x = x * error;
+  const JointEstimate start = EstimateJoint(truth.name, truth.type, motion);
+  JointSynthesisOptions paper;
+  paper.child_offset = false;
+  const JointSolution bent = SolveJoint(truth.name, truth.type, motion, start, paper);
+  const JointSolution kept = SolveJoint(truth.name, truth.type, motion, start);
+  EXPECT_GT(bent.errors.position_m.rms, 1e-4);  // the error shows as misfit, 0.1 mm or more
+  EXPECT_LE(kept.errors.position_m.max, 1e-8);
+  EXPECT_LE(kept.errors.rotation_rad.max, 1e-8);
+  // The turn of E about g1 × g2 is in K; its turns about g1 and g2 look like other angles, which
+  // turn g2 about g1 by at most E's 1°.
+  EXPECT_LE(AxisAngle(kept.joint.axes[0], truth.axes[0]), 1e-6);
+  EXPECT_LE(AxisAngle(kept.joint.axes[1], truth.axes[1]), 1.0 * kDeg + 1e-6);
 }
 
 }  // namespace

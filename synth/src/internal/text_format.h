@@ -4,10 +4,9 @@
 
 #include <humsynth/synth/input_error.h>
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace humsynth::synth::internal {

@@ -23,6 +23,9 @@ struct JointMotion {
   std::vector<DualQuaterniond> relative;
   Eigen::Vector3d parent_origin = Eigen::Vector3d::Zero();  ///< segment origins at the reference
   Eigen::Vector3d child_origin = Eigen::Vector3d::Zero();
+  /// The capture frame of the reference configuration (its sample, if any, is X = I by
+  /// definition, not a measurement); −1 when unknown.
+  int reference_frame = -1;
 };
 
 /// Empty when `motion` holds enough samples (3) to solve joint `name` between `parent` and

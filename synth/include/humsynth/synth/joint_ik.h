@@ -4,6 +4,7 @@
 /// to a relative motion X in the paper's metric (issue "Synthesis", item 5), for frames the
 /// structure was not fitted to.
 
+#include <humsynth/synth/dual_quaternion.h>
 #include <humsynth/synth/joint_models.h>
 
 namespace humsynth::synth {
@@ -11,6 +12,8 @@ namespace humsynth::synth {
 struct JointIkOptions {
   double dual_weight = 1.0;  ///< the weight of the dual (translation) part, as in the fit
   int iterations = 8;        ///< Gauss–Newton steps after the closed-form start
+  /// The fit's child offset K (JointSolution::child_offset): the model is J(θ)·K.
+  DualQuaterniond offset = DualQuaterniond::Identity();
 };
 
 /// Writes joint.dof() angles to `angles`, starting from the closed-form decomposition of X's

@@ -27,6 +27,11 @@ struct JointSynthesisOptions {
   std::string loss = "none";
   double loss_scale = 0.01;
   int max_iterations = 100;
+  /// Fit X = J(θ)·K with a constant offset K of the child's captured frame. The captured frames
+  /// are all measured from one reference frame, so that frame's marker noise becomes a constant
+  /// error of every sample's X (E_p*·X·E_c); K absorbs the child's share, which would otherwise
+  /// tilt the fitted axes by degrees on small clusters. false = the paper's model X = J(θ).
+  bool child_offset = true;
 
   /// Throws InputError naming the bad option.
   void Validate() const;
@@ -49,6 +54,9 @@ struct JointSolution {
   JointErrors errors;          ///< over the samples, with position at the child segment's origin
   std::vector<HingeRange> ranges;
   JointSolveReport report;
+  /// K of JointSynthesisOptions::child_offset, world at the reference configuration: the model
+  /// of the samples is J(θ)·K (identity without the option and for rigid joints).
+  DualQuaterniond child_offset = DualQuaterniond::Identity();
   double gimbal_margin_rad = 0.0;  ///< S joints: 90° minus the largest |θ2| seen
   /// From the Jacobian at the solution (see JointUncertainty); zero for rigid joints and when
   /// there are no more residuals than parameters.
@@ -63,9 +71,10 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
                          const JointEstimate& initial, const JointSynthesisOptions& options = {});
 
 /// The three errors of a joint model against its data, sample by sample, summarised; position
-/// errors are measured at `point` (world, reference configuration).
+/// errors are measured at `point` (world, reference configuration). The model is J(θ)·offset.
 JointErrors MeasureJointErrors(const Joint& joint, const std::vector<double>& angles,
                                const std::vector<DualQuaterniond>& relative,
-                               const Eigen::Vector3d& point);
+                               const Eigen::Vector3d& point,
+                               const DualQuaterniond& offset = DualQuaterniond::Identity());
 
 }  // namespace humsynth::synth

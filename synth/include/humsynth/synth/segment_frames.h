@@ -26,6 +26,14 @@ struct SegmentTrack {
   std::vector<double> residual_m;
   /// The labels that moved with the segment (empty for BVH).
   std::vector<std::string> markers;
+  /// Per marker, its position in the world at the reference configuration as the whole capture
+  /// shows it: the mean over the other tracked frames of pose(ref)·pose(f)⁻¹·marker(f), which
+  /// averages away the noise of the one reference frame that every pose is measured from.
+  /// Empty for BVH.
+  std::vector<Eigen::Vector3d> marker_shape;
+  /// Per marker, where the reference frame itself saw it; NaN where it was hidden there.
+  /// Synthesis refines each segment's reference pose from these with its joint's lever arm.
+  std::vector<Eigen::Vector3d> reference_markers;
 
   int trackedCount() const;
 };

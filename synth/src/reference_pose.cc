@@ -1,0 +1,127 @@
+#include "internal/reference_pose.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "internal/joint_displacement.h"
+
+namespace humsynth::synth::internal {
+
+namespace {
+
+// A rigid joint's correction of its child's reference pose: turn x[0..2] (rotation vector) about
+// the joint's centre c, then shift x[3..5].
+DualQuaterniond RigidCorrection(const double* x, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d turn(x[0], x[1], x[2]), shift(x[3], x[4], x[5]);
+  const double angle = turn.norm();
+  const Eigen::Quaterniond q = angle > 0
+                                   ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, turn / angle))
+                                   : Eigen::Quaterniond::Identity();
+  return DualQuaterniond::FromRotationTranslation(q, c - q * c + shift);
+}
+
+// K_child of every link at angles x (all links' hinges, in link order).
+std::vector<DualQuaterniond> ChildOffsets(const std::vector<ReferenceLink>& links,
+                                          const std::vector<int>& first, const Eigen::VectorXd& x) {
+  std::vector<DualQuaterniond> offsets(links.size());
+  for (std::size_t j = 0; j < links.size(); ++j) {
+    const ReferenceLink& link = links[j];
+    const DualQuaterniond base =
+        link.parent < 0 ? DualQuaterniond::Identity() : offsets[link.parent];
+    if (link.joint.dof() == 0) {
+      // A rigid joint: the child's reference pose itself, 6 unknowns (turn, shift) about its
+      // centre, so its own and its descendants' markers place it (the thorax: trunk and arms).
+      offsets[j] = base * RigidCorrection(&x[first[j]], link.joint.center) * link.offset;
+      continue;
+    }
+    offsets[j] = base * link.joint.displacement(&x[first[j]]) * link.offset;
+  }
+  return offsets;
+}
+
+// Every link's child markers seen at the reference, placed by the offsets.
+Eigen::VectorXd MarkerResiduals(const std::vector<ReferenceLink>& links,
+                                const std::vector<DualQuaterniond>& offsets, std::size_t count) {
+  Eigen::VectorXd r(3 * count);
+  std::size_t row = 0;
+  for (std::size_t j = 0; j < links.size(); ++j) {
+    const SegmentTrack* child = links[j].child;
+    if (!child || child->marker_shape.size() != child->reference_markers.size()) continue;
+    for (std::size_t k = 0; k < child->marker_shape.size(); ++k) {
+      if (!child->reference_markers[k].allFinite()) continue;
+      r.segment<3>(3 * row++) =
+          offsets[j].transformPoint(child->marker_shape[k]) - child->reference_markers[k];
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> ReferenceAngles(const std::vector<ReferenceLink>& links) {
+  std::vector<int> first(links.size(), 0);
+  int unknowns = 0;
+  std::size_t markers = 0;
+  for (std::size_t j = 0; j < links.size(); ++j) {
+    first[j] = unknowns;
+    unknowns += links[j].joint.dof() ? links[j].joint.dof() : 6;
+    const SegmentTrack* child = links[j].child;
+    if (!child || child->marker_shape.size() != child->reference_markers.size()) continue;
+    for (const Eigen::Vector3d& seen : child->reference_markers) markers += seen.allFinite();
+  }
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(unknowns);
+  if (unknowns > 0 && markers > 0) {
+    // Gauss–Newton from θ* = 0 (the reference frame's own estimate): the corrections are that
+    // frame's noise, a degree or two, so a few steps converge. Central differences with a step of
+    // 1e-6 rad are exact to ~1e-12 relative here (the model is smooth, curvature ~1). A damping of
+    // 1e-12 m² per rad² keeps hinges no marker constrains (BVH, hidden markers) at zero.
+    constexpr double kStep = 1e-6;
+    for (int iteration = 0; iteration < 8; ++iteration) {
+      const Eigen::VectorXd r = MarkerResiduals(links, ChildOffsets(links, first, x), markers);
+      Eigen::MatrixXd jac(r.size(), unknowns);
+      for (int u = 0; u < unknowns; ++u) {
+        Eigen::VectorXd plus = x, minus = x;
+        plus[u] += kStep;
+        minus[u] -= kStep;
+        jac.col(u) = (MarkerResiduals(links, ChildOffsets(links, first, plus), markers) -
+                      MarkerResiduals(links, ChildOffsets(links, first, minus), markers)) /
+                     (2 * kStep);
+      }
+      Eigen::MatrixXd normal = jac.transpose() * jac;
+      normal.diagonal().array() += 1e-12;
+      const Eigen::VectorXd step = normal.ldlt().solve(-jac.transpose() * r);
+      if (!step.allFinite()) {
+        x.setZero();
+        break;
+      }
+      x += step;
+      if (step.norm() < 1e-12) break;
+    }
+  }
+  std::vector<std::vector<double>> out(links.size());
+  for (std::size_t j = 0; j < links.size(); ++j) {
+    out[j].assign(x.data() + first[j],
+                  x.data() + first[j] + (links[j].joint.dof() ? links[j].joint.dof() : 6));
+  }
+  return out;
+}
+
+void MoveAngleZero(const std::vector<double>& theta_star, Joint& joint, std::vector<double>& angles,
+                   DualQuaterniond& offset) {
+  const int dof = joint.dof();
+  if (dof == 0 && theta_star.size() == 6) {
+    offset = RigidCorrection(theta_star.data(), joint.center) * offset;
+    return;
+  }
+  if (static_cast<int>(theta_star.size()) != dof || dof == 0) return;
+  offset = joint.displacement(theta_star.data()) * offset;
+  Eigen::Quaterniond turn = Eigen::Quaterniond::Identity();
+  for (int k = 0; k < dof; ++k) {
+    const Eigen::Vector3d g = joint.axes[k];
+    joint.axes[k] = (turn * g).normalized();
+    turn = turn * Eigen::Quaterniond(Eigen::AngleAxisd(theta_star[k], g));
+  }
+  for (std::size_t i = 0; i < angles.size(); ++i) angles[i] -= theta_star[i % dof];
+}
+
+}  // namespace humsynth::synth::internal
