@@ -4,6 +4,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace humsynth::synth {
@@ -129,13 +130,50 @@ std::array<Eigen::Vector3d, 2> EstimateUniversalAxes(const std::vector<DualQuate
     ata += row * row.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eig(ata);
-  const Eigen::Matrix<double, 9, 1> null = eig.eigenvectors().col(0);
-  const Eigen::Map<const Eigen::Matrix3d> g(null.data());
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(g, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  std::array<Eigen::Vector3d, 2> axes = {svd.matrixU().col(0), svd.matrixV().col(0)};
-  axes[1] = (axes[1] - axes[1].dot(axes[0]) * axes[0]).normalized();
+  // When one hinge barely moves the null space is nearly many-dimensional and noise picks a
+  // wrong null vector (seen: 89° off on a knee with 0.5 rad of tibial rotation). So the two
+  // smallest null vectors and a principal-axis estimate (g1 the dominant turn seen from the
+  // parent, g2 the dominant turn left in the child once g1's is taken out) all compete, and the
+  // one whose hinges reproduce the rotations best wins.
+  std::vector<std::array<Eigen::Vector3d, 2>> candidates;
+  for (int column = 0; column < 2; ++column) {
+    const Eigen::Matrix<double, 9, 1> null = eig.eigenvectors().col(column);
+    const Eigen::Map<const Eigen::Matrix3d> g(null.data());
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(g, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    candidates.push_back({svd.matrixU().col(0), svd.matrixV().col(0)});
+  }
+  {
+    const Eigen::Vector3d g1 = EstimateRevoluteAxis(relative);
+    Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+    for (const Eigen::Matrix3d& r : rotations) {
+      const Eigen::Quaterniond q(r);
+      const double theta1 = 2 * std::atan2(q.vec().dot(g1), q.w());
+      const Eigen::Quaterniond rest =
+          Eigen::Quaterniond(Eigen::AngleAxisd(-theta1, g1)) * q;  // ≈ R2 seen in the parent
+      spread += rest.vec() * rest.vec().transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(spread);
+    candidates.push_back({g1, principal.eigenvectors().col(2)});
+  }
+  std::array<Eigen::Vector3d, 2> axes;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::array<Eigen::Vector3d, 2>& c : candidates) {
+    c[0].normalize();
+    c[1] = (c[1] - c[1].dot(c[0]) * c[0]).normalized();
+    if (!c[0].allFinite() || !c[1].allFinite()) continue;
+    const Joint probe{"", JointType::kUniversal, Eigen::Vector3d::Zero(), {c[0], c[1]}};
+    double misfit = 0.0;
+    for (const Eigen::Matrix3d& r : rotations) {
+      const Eigen::Quaterniond q(r);
+      double a[2];
+      EstimateAngles(probe, q, a);
+      const Eigen::Quaterniond model = probe.displacement(a).rotation();
+      misfit += 1.0 - std::abs(model.coeffs().dot(q.coeffs()));
+    }
+    if (misfit < best) best = misfit, axes = c;
+  }
   // Sign each axis so the mean angle about it is positive, as for a revolute joint.
-  Joint probe{"", JointType::kUniversal, Eigen::Vector3d::Zero(), {axes[0], axes[1]}};
+  const Joint probe{"", JointType::kUniversal, Eigen::Vector3d::Zero(), {axes[0], axes[1]}};
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const Eigen::Matrix3d& r : rotations) {
     double a[2];

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 
 namespace humsynth::synth {
@@ -43,20 +44,35 @@ DualQuaternion<T> Offset(const Vector3<T>& omega, const T* k) {
                                                     Vector3<T>(k[3], k[4], k[5]));
 }
 
-// The observable part of the offset's turn: none for S (any turn about the centre is a change of
-// the angles), the turn about g1 × g2 for T, the turn across the axis for R.
+// The observable part of the offset's turn, with no parameter that does nothing (which would
+// leave LM crawling along a flat valley): none for S (any turn about the centre is a change of
+// the angles), k[0] about g1 × g2 for T, k[0]·u + k[1]·v across the axis g for R, with u ⟂ v a
+// fixed basis across the starting axis (projected, as g moves a little during the fit).
+// The unused parameters are held constant (OffsetManifold).
 template <typename T>
-Vector3<T> OffsetRotation(JointType type, const T* k, const Vector3<T>& g1, const Vector3<T>& g2) {
-  const Vector3<T> omega(k[0], k[1], k[2]);
+Vector3<T> OffsetRotation(JointType type, const T* k, const Vector3<T>& g1, const Vector3<T>& g2,
+                          const std::array<Eigen::Vector3d, 2>& across) {
   switch (type) {
-    case JointType::kUniversal: {
-      const Vector3<T> n = g1.cross(g2);
-      return n * n.dot(omega);
-    }
-    case JointType::kRevolute:
+    case JointType::kUniversal:
+      return g1.cross(g2) * k[0];
+    case JointType::kRevolute: {
+      const Vector3<T> omega = Cast<T>(across[0]) * k[0] + Cast<T>(across[1]) * k[1];
       return omega - g1 * g1.dot(omega);
+    }
     default:
       return Vector3<T>::Zero();
+  }
+}
+
+// The offset's parameters that OffsetRotation uses: the translation always, 0, 1 or 2 turns.
+ceres::Manifold* OffsetManifold(JointType type) {
+  switch (type) {
+    case JointType::kUniversal:
+      return new ceres::SubsetManifold(6, {1, 2});
+    case JointType::kRevolute:
+      return new ceres::SubsetManifold(6, {2});
+    default:
+      return new ceres::SubsetManifold(6, {0, 1, 2});
   }
 }
 
@@ -91,7 +107,7 @@ struct UniversalResidual {
     const Vector3<T> a1 = Cast<T>(axes[0]), a2 = Cast<T>(axes[1]);
     ceres::UnitQuaternionRotatePoint(q, a1.data(), g1.data());
     ceres::UnitQuaternionRotatePoint(q, a2.data(), g2.data());
-    const Vector3<T> omega = OffsetRotation(JointType::kUniversal, k, g1, g2);
+    const Vector3<T> omega = OffsetRotation(JointType::kUniversal, k, g1, g2, {});
     WriteResidual(UniversalDisplacement(centre, g1, g2, theta[0], theta[1]) * Offset(omega, k),
                   data, dual_weight, r);
     return true;
@@ -103,34 +119,17 @@ struct UniversalResidual {
 struct RevoluteResidual {
   Eigen::Matrix<double, 8, 1> data;
   double dual_weight;
+  std::array<Eigen::Vector3d, 2> across;  ///< the offset's turn basis (OffsetRotation)
 
   template <typename T>
   bool operator()(const T* line, const T* k, const T* theta, T* r) const {
     const Vector3<T> point(line[0], line[1], line[2]);
     const Vector3<T> direction(line[3], line[4], line[5]);
-    const Vector3<T> omega = OffsetRotation(JointType::kRevolute, k, direction, direction);
+    const Vector3<T> omega = OffsetRotation(JointType::kRevolute, k, direction, direction, across);
     WriteResidual(RevoluteDisplacement(point, direction, theta[0]) * Offset(omega, k), data,
                   dual_weight, r);
     return true;
   }
-};
-
-// OffsetRotation leaves some of the offset's parameters without any effect; a prior this weak
-// holds them at zero and is nothing beside the data elsewhere: its information λ² = 1e-8 against
-// at least 3 samples × ~0.25 per coefficient, so it moves the solution by ~1e-8 relative.
-class OffsetPrior : public ceres::SizedCostFunction<6, 6> {
- public:
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
-    for (int k = 0; k < 6; ++k) residuals[k] = kWeight * parameters[0][k];
-    if (jacobians && jacobians[0]) {
-      for (int k = 0; k < 36; ++k) jacobians[0][k] = (k % 7 == 0) ? kWeight : 0.0;
-    }
-    return true;
-  }
-
- private:
-  static constexpr double kWeight = 1e-4;
 };
 
 // Ceres' tolerances are all relative, so exact data (BVH joints, noise-free tests) keep iterating
@@ -442,6 +441,11 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     // K: the child's offset in local coordinates (rotation vector, translation), held at zero
     // when the options ask for the paper's model X = J(θ).
     double offset[6] = {0, 0, 0, 0, 0, 0};
+    std::array<Eigen::Vector3d, 2> across;
+    if (type == JointType::kRevolute) {
+      across[0] = initial.joint.axes[0].unitOrthogonal();
+      across[1] = initial.joint.axes[0].cross(across[0]);
+    }
     std::vector<SampleBlock> samples;
     samples.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -477,7 +481,7 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
         }
         case JointType::kRevolute: {
           auto* cost = new ceres::AutoDiffCostFunction<RevoluteResidual, 8, 6, 6, 1>(
-              new RevoluteResidual{x.vector8(), dual_weight});
+              new RevoluteResidual{x.vector8(), dual_weight, across});
           problem.AddResidualBlock(cost, loss.get(), line, offset, theta);
           samples.push_back({cost, theta, x});
           break;
@@ -491,7 +495,7 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     }
     if (type == JointType::kRevolute) problem.SetManifold(line, new ceres::LineManifold<3>);
     if (options.child_offset) {
-      problem.AddResidualBlock(new OffsetPrior, nullptr, offset);
+      problem.SetManifold(offset, OffsetManifold(type));
     } else {
       problem.SetParameterBlockConstant(offset);
     }
@@ -499,12 +503,13 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     ceres::Solver::Options solver;
     solver.linear_solver_type = ceres::DENSE_SCHUR;  // angles eliminated frame by frame
     solver.max_num_iterations = options.max_iterations;
-    solver.function_tolerance = 1e-12;
+    solver.function_tolerance = 1e-9;
     solver.gradient_tolerance = 1e-14;
-    solver.parameter_tolerance = 1e-12;
+    solver.parameter_tolerance = 1e-9;
     solver.num_threads = 1;
-    solver.logging_type = ceres::SILENT;
-    solver.minimizer_progress_to_stdout = false;
+    solver.logging_type =
+        std::getenv("HUMSYNTH_LM_TRACE") ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+    solver.minimizer_progress_to_stdout = std::getenv("HUMSYNTH_LM_TRACE") != nullptr;
     ExactFitCallback exact_fit(8 * n);
     solver.callbacks.push_back(&exact_fit);
     ceres::Solver::Summary summary;
@@ -557,7 +562,8 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       } else if (type == JointType::kRevolute) {
         g1 = g2 = out.joint.axes[0];
       }
-      const DualQuaterniond offset_local = Offset(OffsetRotation(type, offset, g1, g2), offset);
+      const DualQuaterniond offset_local =
+          Offset(OffsetRotation(type, offset, g1, g2, across), offset);
       out.child_offset = from_local * offset_local * to_local;
     }
     for (std::size_t i = 0; options.child_offset && i < n; ++i) {
