@@ -261,7 +261,13 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
   Eigen::Matrix2d moments = Eigen::Matrix2d::Zero();
   Eigen::Vector2d observed = Eigen::Vector2d::Zero();
   std::vector<RowMajor> jacobian_storage(structure.blocks.size() + 1);
-  for (const SampleBlock& sample : samples) {
+  // Every term below is a sum over samples whose σ's need two digits, not sixteen: past
+  // kUncertaintySamples an even subset stands for all of them, each term scaled by n / used.
+  constexpr std::size_t kUncertaintySamples = 300;
+  const std::size_t stride = std::max<std::size_t>(1, n / kUncertaintySamples);
+  const double scale = static_cast<double>(n) / static_cast<double>((n + stride - 1) / stride);
+  for (std::size_t index = 0; index < n; index += stride) {
+    const SampleBlock& sample = samples[index];
     std::vector<const double*> parameters(structure.blocks.begin(), structure.blocks.end());
     parameters.push_back(sample.theta);
     std::vector<double*> jacobians;
@@ -281,12 +287,12 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
     const Eigen::MatrixXd j_s = j_ambient * structure.tangent;
     const Eigen::MatrixXd j_a = jacobian_storage.back();
     // A robust loss weighs each sample by ρ'(s) (the Gauss–Newton approximation Ceres uses).
-    double weight = 1.0;
+    double weight = scale;
     const double squares = r.squaredNorm();
     if (loss) {
       double rho[3];
       loss->Evaluate(squares, rho);
-      weight = rho[1];
+      weight = scale * rho[1];
     }
     weighted_squares += weight * squares;
     // Q projects out what this sample's own angles absorb: JₛᵀQJₛ is its Schur complement term
@@ -507,6 +513,7 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     solver.gradient_tolerance = 1e-14;
     solver.parameter_tolerance = 1e-9;
     solver.num_threads = 1;
+    // HUMSYNTH_LM_TRACE=1 in the environment prints Ceres' per-iteration table (for diagnosis).
     solver.logging_type =
         std::getenv("HUMSYNTH_LM_TRACE") ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
     solver.minimizer_progress_to_stdout = std::getenv("HUMSYNTH_LM_TRACE") != nullptr;

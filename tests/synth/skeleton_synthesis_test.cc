@@ -94,6 +94,50 @@ TEST(SynthesizeSkeleton, NoisyRangeOfMotionMeetsTheIssuesBounds) {
   EXPECT_GT(theirs.r_axis_rad, ours.r_axis_rad);
 }
 
+TEST(SynthesizeSkeleton, BeatsTheClosedFormEstimatesOnNoisyDataWithSoftTissueArtefact) {
+  // The issue: better than the closed-form centre-of-rotation / axis-of-rotation estimates it
+  // starts from (EstimateJoint, item 2), on noisy data with soft-tissue artefact: 1 mm noise and
+  // markers sliding 5 mm per radian of their segment's proximal joint. Both in the world at the
+  // reference configuration. One number per joint: metres of centre error (for R the distance
+  // of the true centre from the axis line) plus, for hinges, 0.1 m per radian of axis error (a
+  // segment's half length turns a tilt into that much displacement at its end).
+  PerformerOptions options;
+  options.motion = PerformerMotion::kRom;
+  options.frames = 600;
+  options.noise_mm = 1.0;
+  options.sta_mm_per_rad = 5.0;
+  const Performer p = GeneratePerformer(options);
+  const SegmentFrames frames = FitSegmentFrames(p.markers, p.marker_set);
+  const SynthesisResult fitted = SynthesizeSkeleton(frames);
+  double closed_sum = 0.0, fitted_sum = 0.0;
+  int better = 0, compared = 0;
+  for (const SkeletonJoint& joint : fitted.skeleton.joints) {
+    const SkeletonJoint& truth = *p.truth.find(joint.name);
+    if (truth.type == JointType::kRigid) continue;
+    auto error = [&](const Eigen::Vector3d& centre, const std::vector<Eigen::Vector3d>& axes) {
+      double e = truth.type == JointType::kRevolute ? (truth.center - centre).cross(axes[0]).norm()
+                                                    : (centre - truth.center).norm();
+      for (std::size_t k = 0; k < axes.size() && truth.type != JointType::kSpherical; ++k) {
+        e += 0.1 * AxisAngle(axes[k], truth.axes[k]);
+      }
+      return e;
+    };
+    const JointMotion motion = RelativeJointMotion(frames, truth.parent, truth.child);
+    const JointEstimate start = EstimateJoint(truth.name, truth.type, motion);
+    const double closed = error(start.joint.center, start.joint.axes);
+    const double ours = error(joint.center, joint.axes);
+    closed_sum += closed;
+    fitted_sum += ours;
+    better += ours < closed;
+    ++compared;
+  }
+  // Measured: 132 against 375 mm over the 13 joints; every T joint 3-8x closer. Not every joint:
+  // the artefact drags the S centres, where the closed form's centre of rotation is as good or
+  // better (3 of the 4 S joints here, by 1-2 mm; see the issue note).
+  EXPECT_LT(fitted_sum, 0.5 * closed_sum);  // at least twice as close over the skeleton
+  EXPECT_GE(better, compared - 4);
+}
+
 TEST(SynthesizeSkeleton, FrameSitesAndAnglesReproduceFramesSeenThroughAReferenceError) {
   // Exact motion seen as if each segment's reference pose were off by its own small error E_s
   // (P_s = D_s·E_s in every frame but the reference itself, the shape of reference-frame noise).
