@@ -156,6 +156,28 @@ BENCHMARK(BM_WholeSkeletonSubsampled)
     ->Arg(16000)
     ->Unit(benchmark::kMillisecond);
 
+// The product's own fast mode, end to end through SynthesizeSkeleton: the structure fitted on
+// the 150 most informative frames per joint, every frame's angles by inverse kinematics.
+void BM_WholeSkeletonInformative(benchmark::State& state) {
+  const int frames = static_cast<int>(state.range(0));
+  const hs::Performer& p = GetPerformer(frames);
+  hs::SynthesisOptions options;
+  options.frame_selection = "informative";
+  options.max_frames = kSubsample;
+  for (auto _ : state) {
+    const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
+    const hs::SynthesisResult result = hs::SynthesizeSkeleton(segments, options);
+    benchmark::DoNotOptimize(result.trajectory.angles.data());
+  }
+  SetFramesRate(state, frames);
+}
+BENCHMARK(BM_WholeSkeletonInformative)
+    ->Arg(250)
+    ->Arg(1000)
+    ->Arg(4000)
+    ->Arg(16000)
+    ->Unit(benchmark::kMillisecond);
+
 // Where the whole-skeleton time goes, stage by stage, at one size.
 void BM_StageSegmentFit(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
@@ -530,6 +552,11 @@ int main(int argc, char** argv) {
     reporter.AddRatio(std::string("subsampled structure / closed-form, ") + size,
                       std::string("BM_WholeSkeletonSubsampled/") + size,
                       std::string("BM_ClosedForm/") + size);
+  }
+  for (const char* size : {"1000", "16000"}) {
+    reporter.AddRatio(
+        std::string("--frames-used informative --max-frames 150 / closed-form, ") + size,
+        std::string("BM_WholeSkeletonInformative/") + size, std::string("BM_ClosedForm/") + size);
   }
   reporter.AddRatio("whole skeleton 1,000 / 250 (4 = linear)", "BM_WholeSkeleton/1000",
                     "BM_WholeSkeleton/250");
