@@ -28,11 +28,14 @@ humsynth_add_test(synth_test
   LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)
 
 humsynth_add_test(mjcf_export_test
-  SOURCES mjcf_export/chain_mjcf_test.cc
+  SOURCES
+    mjcf_export/avatar_mjcf_test.cc
+    mjcf_export/chain_mjcf_test.cc
   LIBS humsynth::mjcf_export humsynth_test_support tinyxml2::tinyxml2)
 
 humsynth_add_test(sim_test
   SOURCES
+    sim/avatar_mujoco_test.cc
     sim/chain_kinematics_test.cc
     sim/mujoco_model_test.cc
   LIBS humsynth::sim humsynth_test_support)

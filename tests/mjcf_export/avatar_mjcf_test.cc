@@ -1,0 +1,279 @@
+// The avatar's MJCF text without MuJoCo: what it says, the table behind its masses, and the
+// input it refuses. Loading in MuJoCo is tests/sim/avatar_mujoco_test.cc.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <humsynth/mjcf_export/anthropometry.h>
+#include <humsynth/mjcf_export/avatar_mjcf.h>
+#include <humsynth/mjcf_export/scene_mjcf.h>
+#include <humsynth/synth/atomic_file.h>
+#include <humsynth/synth/body_model.h>
+#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/performer.h>
+#include <tinyxml2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <sstream>
+
+#include "support/test_support.h"
+
+namespace humsynth::mjcf {
+namespace {
+
+using synth::Skeleton;
+using ::testing::HasSubstr;
+
+const Skeleton& Truth() {
+  static const Skeleton truth = [] {
+    synth::PerformerOptions options;
+    options.frames = 2;
+    return synth::GeneratePerformer(options).truth;
+  }();
+  return truth;
+}
+
+std::vector<double> Numbers(const char* text) {
+  std::istringstream in(text ? text : "");
+  std::vector<double> v;
+  for (double x; in >> x;) v.push_back(x);
+  return v;
+}
+
+const tinyxml2::XMLElement* FindNamed(const tinyxml2::XMLElement* e, const char* tag,
+                                      const std::string& name) {
+  for (; e; e = e->NextSiblingElement()) {
+    if (std::string(e->Name()) == tag && e->Attribute("name") && name == e->Attribute("name")) {
+      return e;
+    }
+    if (const tinyxml2::XMLElement* inside = FindNamed(e->FirstChildElement(), tag, name)) {
+      return inside;
+    }
+  }
+  return nullptr;
+}
+
+synth::SkeletonJoint& JointNamed(Skeleton& s, const std::string& name) {
+  for (synth::SkeletonJoint& j : s.joints) {
+    if (j.name == name) return j;
+  }
+  throw std::logic_error("no joint " + name);
+}
+
+TEST(DeLevaSegmentInertia, MassFractionsSumToOneAndMomentsArePhysical) {
+  double sum = 0.0;
+  for (const synth::SegmentDef& s : synth::Segments()) {
+    const SegmentInertia* table = DeLevaSegmentInertia(s.name);
+    ASSERT_NE(table, nullptr) << s.name;
+    sum += table->mass_fraction;
+    EXPECT_GT(table->com_fraction, 0.0) << s.name;
+    EXPECT_LT(table->com_fraction, 1.0) << s.name;
+    // Principal moments of a real body obey the triangle inequality (MuJoCo checks it too).
+    const double a = std::pow(table->radius_anteroposterior, 2);
+    const double b = std::pow(table->radius_mediolateral, 2);
+    const double c = std::pow(table->radius_longitudinal, 2);
+    EXPECT_LE(a, b + c) << s.name;
+    EXPECT_LE(b, a + c) << s.name;
+    EXPECT_LE(c, a + b) << s.name;
+  }
+  // de Leva's percentages add to 100.00: 15 roundings of the division by 100 at most.
+  EXPECT_NEAR(sum, 1.0, 1e-14);
+  EXPECT_EQ(DeLevaSegmentInertia("tail"), nullptr);
+  EXPECT_EQ(DeLevaSegmentInertia("thigh_x"), nullptr);
+}
+
+TEST(DeLevaSegmentInertia, ThoraxCombinesUpperAndMiddleTrunk) {
+  const SegmentInertia& thorax = *DeLevaSegmentInertia("thorax");
+  EXPECT_DOUBLE_EQ(thorax.mass_fraction, 0.1596 + 0.1633);
+  // The combined centre lies between the pieces' (0.2587 and 0.7320 of the way up from the
+  // omphalion) and, the pieces weighing about the same, near their midpoint.
+  EXPECT_GT(thorax.com_fraction, 0.45);
+  EXPECT_LT(thorax.com_fraction, 0.55);
+  // Across the segment the pieces' offsets add to their own moments; along it they do not.
+  EXPECT_GT(thorax.radius_anteroposterior, thorax.radius_longitudinal);
+  EXPECT_EQ(DeLevaSegmentInertia("hand_l"), DeLevaSegmentInertia("hand_r"));
+}
+
+TEST(AvatarToMjcf, WritesDesignsElementsAndNoOptions) {
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(AvatarToMjcf(Truth()).c_str()), tinyxml2::XML_SUCCESS);
+  const tinyxml2::XMLElement* root = doc.FirstChildElement("mujoco");
+  ASSERT_NE(root, nullptr);
+  const tinyxml2::XMLElement* compiler = root->FirstChildElement("compiler");
+  ASSERT_NE(compiler, nullptr);
+  EXPECT_STREQ(compiler->Attribute("angle"), "radian");
+  EXPECT_STREQ(compiler->Attribute("autolimits"), "true");
+  // The timestep, integrator and gravity belong to the replay and the scene.
+  EXPECT_EQ(root->FirstChildElement("option"), nullptr);
+  EXPECT_EQ(root->FirstChildElement("default"), nullptr);  // MUJOCO_NOTES: no actuator defaults
+  const tinyxml2::XMLElement* pelvis = root->FirstChildElement("worldbody")->FirstChildElement();
+  ASSERT_NE(pelvis, nullptr);
+  EXPECT_STREQ(pelvis->Attribute("name"), "pelvis");
+  const tinyxml2::XMLElement* free = pelvis->FirstChildElement("joint");
+  EXPECT_STREQ(free->Attribute("name"), "root");
+  EXPECT_STREQ(free->Attribute("type"), "free");
+  // The lumbar is rigid in the paper's topology: the thorax has no joint.
+  const tinyxml2::XMLElement* thorax = FindNamed(pelvis, "body", "thorax");
+  ASSERT_NE(thorax, nullptr);
+  EXPECT_EQ(thorax->FirstChildElement("joint"), nullptr);
+  for (const std::string& hinge : Truth().hingeNames()) {
+    const tinyxml2::XMLElement* position = FindNamed(root, "position", hinge);
+    ASSERT_NE(position, nullptr) << hinge;
+    EXPECT_STREQ(position->Attribute("joint"), hinge.c_str());
+    EXPECT_GT(Numbers(position->Attribute("kp")).at(0), 0.0);
+    EXPECT_EQ(position->Attribute("kv"), nullptr);  // MuJoCo 2.2.2 rejects kv
+  }
+  // Every geom avoids every other avatar geom: contype 0 never meets conaffinity 1.
+  for (const tinyxml2::XMLElement* geom = pelvis->FirstChildElement("geom"); geom;
+       geom = geom->NextSiblingElement("geom")) {
+    EXPECT_STREQ(geom->Attribute("contype"), "0");
+    EXPECT_STREQ(geom->Attribute("conaffinity"), "1");
+  }
+}
+
+TEST(AvatarToMjcf, RangesAreObservedPlusMarginElseTheDefault) {
+  Skeleton s = Truth();
+  JointNamed(s, "knee_l").hinge_ranges = {{"knee_l_1", -0.1, 1.2}, {"knee_l_2", -0.05, 0.05}};
+  AvatarOptions options;
+  options.range_margin_rad = 0.25;
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(AvatarToMjcf(s, options).c_str()), tinyxml2::XML_SUCCESS);
+  EXPECT_EQ(Numbers(FindNamed(doc.RootElement(), "joint", "knee_l_1")->Attribute("range")),
+            (std::vector<double>{-0.1 - 0.25, 1.2 + 0.25}));
+  EXPECT_EQ(Numbers(FindNamed(doc.RootElement(), "joint", "knee_l_2")->Attribute("range")),
+            (std::vector<double>{-0.05 - 0.25, 0.05 + 0.25}));
+  EXPECT_EQ(Numbers(FindNamed(doc.RootElement(), "joint", "hip_l_1")->Attribute("range")),
+            (std::vector<double>{-M_PI, M_PI}));
+}
+
+TEST(AvatarToMjcf, ChainEndsExistOnlyForTheSegmentsPresent) {
+  Skeleton s = Truth();
+  // Drop the left arm below the shoulder: the chain now ends at the upper arm.
+  s.segments.erase(std::remove_if(s.segments.begin(), s.segments.end(),
+                                  [](const synth::SegmentDef& d) {
+                                    return d.name == "forearm_l" || d.name == "hand_l";
+                                  }),
+                   s.segments.end());
+  s.joints.erase(std::remove_if(s.joints.begin(), s.joints.end(),
+                                [](const synth::SkeletonJoint& j) {
+                                  return j.name == "elbow_l" || j.name == "wrist_l";
+                                }),
+                 s.joints.end());
+  s.frame_sites.erase("forearm_l");
+  s.frame_sites.erase("hand_l");
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(AvatarToMjcf(s).c_str()), tinyxml2::XML_SUCCESS);
+  EXPECT_EQ(FindNamed(doc.RootElement(), "site", "hand_l_end"), nullptr);
+  EXPECT_NE(FindNamed(doc.RootElement(), "site", "hand_r_end"), nullptr);
+  EXPECT_NE(FindNamed(doc.RootElement(), "site", "upper_arm_l_frame"), nullptr);
+  EXPECT_NE(FindNamed(doc.RootElement(), "framequat", "hand_r_end_quat"), nullptr);
+}
+
+TEST(AvatarToMjcf, SegmentWithoutFrameSiteGetsOneAtItsBodyOrigin) {
+  Skeleton s = Truth();
+  s.frame_sites.erase("shank_r");
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(AvatarToMjcf(s).c_str()), tinyxml2::XML_SUCCESS);
+  const tinyxml2::XMLElement* site = FindNamed(doc.RootElement(), "site", "shank_r_frame");
+  ASSERT_NE(site, nullptr);
+  EXPECT_EQ(Numbers(site->Attribute("pos")), (std::vector<double>{0, 0, 0}));
+}
+
+TEST(AvatarToMjcf, WriteAvatarWritesTheSameText) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "humsynth_avatar_write_test.xml";
+  AvatarOptions options;
+  options.mass_kg = 81.5;
+  WriteAvatar(path.string(), Truth(), options);
+  EXPECT_EQ(synth::ReadFileBytes(path.string()), AvatarToMjcf(Truth(), options));
+  std::filesystem::remove(path);
+}
+
+// Each case breaks one thing and expects an InputError whose message names it.
+void ExpectInputError(const std::function<void(Skeleton&, AvatarOptions&)>& spoil,
+                      const std::vector<std::string>& words) {
+  Skeleton s = Truth();
+  AvatarOptions options;
+  spoil(s, options);
+  try {
+    AvatarToMjcf(s, options);
+    ADD_FAILURE() << "expected InputError mentioning " << words.front();
+  } catch (const InputError& e) {
+    for (const std::string& word : words) EXPECT_THAT(e.what(), HasSubstr(word));
+  }
+}
+
+TEST(AvatarToMjcf, MalformedInputIsAnInputErrorNamingThePlace) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "hip_l").center.y() = nan; },
+                   {"joint 'hip_l'", "center", "not finite"});
+  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "knee_r").center.x() = inf; },
+                   {"joint 'knee_r'", "center"});
+  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "neck").center.z() = 1750; },
+                   {"joint 'neck'", "not a position in metres"});
+  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "wrist_l").axes[0] *= 2; },
+                   {"joint 'wrist_l'", "axes[0]", "not a unit vector"});
+  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "elbow_r").axes[1].x() = nan; },
+                   {"joint 'elbow_r'", "axes[1]"});
+  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "ankle_l").axes.clear(); },
+                   {"joint 'ankle_l'", "1 axes, got 0"});
+  ExpectInputError(
+      [&](Skeleton& s, AvatarOptions&) {
+        JointNamed(s, "hip_r").hinge_ranges = {{"hip_r_2", 0.5, -0.5}};
+      },
+      {"joint 'hip_r'", "hip_r_2", "min"});
+  ExpectInputError(
+      [&](Skeleton& s, AvatarOptions&) {
+        JointNamed(s, "hip_r").hinge_ranges = {{"hip_r_2", nan, 0.5}};
+      },
+      {"joint 'hip_r'", "hip_r_2", "not a finite angle"});
+  ExpectInputError(
+      [&](Skeleton& s, AvatarOptions&) {
+        JointNamed(s, "hip_r").hinge_ranges = {{"knee_r_1", 0.0, 0.5}};
+      },
+      {"joint 'hip_r'", "knee_r_1", "names no hinge"});
+  ExpectInputError(
+      [&](Skeleton& s, AvatarOptions&) {
+        s.frame_sites["foot_l"] = synth::DualQuaterniond::FromTranslation({0, nan, 0});
+      },
+      {"segment 'foot_l'", "frame site"});
+  ExpectInputError([&](Skeleton& s, AvatarOptions&) { s.segments[4].name = "tail"; },
+                   {"'tail'", "DESIGN.md"});
+  ExpectInputError([&](Skeleton& s, AvatarOptions&) { s.segments[0].parent = "world"; },
+                   {"no root segment"});
+  ExpectInputError(
+      [&](Skeleton& s, AvatarOptions&) {
+        s.joints.erase(s.joints.begin() + 1);  // the neck
+      },
+      {"segment 'head'", "no joint"});
+  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "knee_l").parent = "pelvis"; },
+                   {"joint 'knee_l'", "hangs from 'thigh_l'"});
+  ExpectInputError([&](Skeleton& s, AvatarOptions&) { s.segments.clear(); }, {"no segments"});
+  ExpectInputError([&](Skeleton&, AvatarOptions& o) { o.mass_kg = 0; }, {"--mass", "0"});
+  ExpectInputError([&](Skeleton&, AvatarOptions& o) { o.mass_kg = nan; }, {"--mass"});
+  ExpectInputError([&](Skeleton&, AvatarOptions& o) { o.range_margin_rad = 0; }, {"range margin"});
+  ExpectInputError([&](Skeleton&, AvatarOptions& o) { o.servo_frequency_hz = inf; },
+                   {"servo frequency"});
+  // The message says which skeleton too.
+  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "hip_l").center.y() = nan; },
+                   {Truth().source});
+}
+
+TEST(SceneMjcf, IncludesTheNamedAvatarAndHasAFloorAndLight) {
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(SceneMjcf().c_str()), tinyxml2::XML_SUCCESS);
+  EXPECT_STREQ(doc.RootElement()->FirstChildElement("include")->Attribute("file"), "avatar.xml");
+  EXPECT_NE(FindNamed(doc.RootElement(), "geom", "floor"), nullptr);
+  EXPECT_NE(doc.RootElement()->FirstChildElement("worldbody")->FirstChildElement("light"), nullptr);
+  ASSERT_EQ(doc.Parse(SceneMjcf("truth_avatar.xml").c_str()), tinyxml2::XML_SUCCESS);
+  EXPECT_STREQ(doc.RootElement()->FirstChildElement("include")->Attribute("file"),
+               "truth_avatar.xml");
+  EXPECT_THROW(SceneMjcf(""), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace humsynth::mjcf
