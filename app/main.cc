@@ -116,6 +116,10 @@ int main(int argc, char** argv) {
   synth_cmd->add_flag("--compare-topologies", synth.compare_topologies,
                       "also fit every tracked joint as rigid, R, T and S and compare their errors "
                       "(topologies.json)");
+  synth_cmd
+      ->add_option("--mass", synth.avatar.mass_kg,
+                   "the performer's body mass, kg: the avatar's segment masses (de Leva 1996)")
+      ->capture_default_str();
   synth_cmd->add_option("-o,--output", synth.output, "output folder")->required();
 
   try {

@@ -1,5 +1,6 @@
 #include "synth_command.h"
 
+#include <humsynth/mjcf_export/scene_mjcf.h>
 #include <humsynth/synth/asf_amc.h>
 #include <humsynth/synth/bvh.h>
 #include <humsynth/synth/input_error.h>
@@ -91,6 +92,7 @@ synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostre
 }
 
 void RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log) {
+  options.avatar.Validate();  // before minutes of synthesis, not after
   const synth::SegmentFrames frames = LoadSegmentFrames(options.capture, log);
   synth::SynthesisOptions synthesis;
   synthesis.joint = options.joint;
@@ -106,6 +108,8 @@ void RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log)
   synth::WriteSkeleton((dir / "skeleton.json").string(), result.skeleton);
   synth::WriteTrajectory((dir / "trajectory.csv").string(), result.trajectory);
   synth::WriteSegmentFrames((dir / "segments.csv").string(), frames);
+  mjcf::WriteAvatar((dir / "avatar.xml").string(), result.skeleton, options.avatar);
+  mjcf::WriteScene(dir.string());
 
   char line[256];
   std::snprintf(line, sizeof line, "%-11s %-5s %-26s %9s %9s %9s %6s %8s\n", "joint", "type",
@@ -123,7 +127,7 @@ void RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log)
   }
   std::snprintf(line, sizeof line,
                 "%d joints, %d hinges, %d frames in %.3f s; wrote "
-                "%s/{skeleton.json,trajectory.csv,segments.csv}\n",
+                "%s/{skeleton.json,trajectory.csv,segments.csv,avatar.xml,scene.xml}\n",
                 static_cast<int>(result.skeleton.joints.size()), result.skeleton.dof(),
                 frames.frame_count, result.seconds, options.output.c_str());
   out << line;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <humsynth/mjcf_export/avatar_mjcf.h>
 #include <humsynth/synth/segment_frames.h>
 #include <humsynth/synth/skeleton_synthesis.h>
 
@@ -29,11 +30,13 @@ struct SynthOptions {
   int max_frames = 0;
   int repeats = 1;
   std::string output;
+  mjcf::AvatarOptions avatar;  ///< --mass
   /// Also fit every tracked joint as rigid, R, T and S: topologies.json and a table.
   bool compare_topologies = false;
 };
 
-/// `humsynth synth`: writes skeleton.json, trajectory.csv and segments.csv into the output folder
+/// `humsynth synth`: writes skeleton.json, trajectory.csv, segments.csv, avatar.xml (the MJCF
+/// avatar) and scene.xml (the avatar on a floor, for `mujoco-simulate`) into the output folder
 /// and prints a per-joint summary to `out`; notes, each joint's uncertainty and what its motion
 /// could not determine to `log`. With `compare_topologies` also topologies.json and its table.
 void RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log);

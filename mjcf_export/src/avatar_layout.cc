@@ -427,7 +427,8 @@ void AvatarOptions::Validate() const {
     out << v;
     return out.str();
   };
-  if (!(mass_kg > 0 && mass_kg <= 1000)) fail("--mass must be 0..1000 kg, got " + text(mass_kg));
+  if (!(mass_kg > 0 && mass_kg <= 1000))
+    fail("--mass must be in (0, 1000] kg, got " + text(mass_kg));
   if (!(range_margin_rad > 0 && range_margin_rad <= 3.2)) {
     fail("the range margin must be in (0, 3.2] rad, got " + text(range_margin_rad));
   }

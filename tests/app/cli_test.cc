@@ -113,15 +113,34 @@ TEST(Cli, SynthWritesTheDesignedFiles) {
     EXPECT_THAT(run.output, HasSubstr(joint));
   }
   EXPECT_THAT(run.output, HasSubstr("14 joints, 27 hinges, 240 frames"));
-  for (const char* file : {"skeleton.json", "trajectory.csv", "segments.csv"}) {
+  for (const char* file :
+       {"skeleton.json", "trajectory.csv", "segments.csv", "avatar.xml", "scene.xml"}) {
     EXPECT_EQ(std::system(("test -s " + dir + "/out/" + file).c_str()), 0) << file;
   }
+  EXPECT_EQ(
+      std::system(("grep -q '<include file=\"avatar.xml\"/>' " + dir + "/out/scene.xml").c_str()),
+      0);
   // trajectory.csv: a header and one row per capture frame.
   EXPECT_EQ(std::system(("test $(wc -l < " + dir + "/out/trajectory.csv) -eq 241").c_str()), 0);
   const CommandResult bad = RunHumsynth("synth " + dir + "/in/capture.trc --topology " + dir +
                                         "/absent.json -o " + dir + "/out2");
   EXPECT_EQ(bad.status, 2);
   EXPECT_THAT(bad.output, HasSubstr("absent.json"));
+}
+
+TEST(Cli, SynthWritesTheAvatarForTheGivenMass) {
+  const std::string dir = TempDir("mass");
+  ASSERT_EQ(RunHumsynth("generate --motion legs --frames 60 -o " + dir + "/in").status, 0);
+  const CommandResult run =
+      RunHumsynth("synth " + dir + "/in/capture.c3d --mass 82.5 -o " + dir + "/out");
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_EQ(std::system(("grep -q 'for 82.5 kg' " + dir + "/out/avatar.xml").c_str()), 0);
+  EXPECT_EQ(std::system(("grep -q '<body name=\"foot_r\"' " + dir + "/out/avatar.xml").c_str()), 0);
+  const CommandResult bad =
+      RunHumsynth("synth " + dir + "/in/capture.c3d --mass 0 -o " + dir + "/out2");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_THAT(bad.output, HasSubstr("--mass"));
+  EXPECT_NE(std::system(("test -e " + dir + "/out2/skeleton.json").c_str()), 0);
 }
 
 TEST(Cli, SynthSaysWhatTheDataCannotTellAndComparesTopologies) {
