@@ -6,7 +6,8 @@
 #   bash scripts/setup.sh test    the whole test suite (ctest)
 #   bash scripts/setup.sh build   install and build only
 #
-# Idempotent: a second run installs nothing and rebuilds only what changed. Works as root or
+# With node and npm present it also installs the npm package mujoco-js (MuJoCo 3.x) into the build
+# folder for one test. Idempotent: a second run installs nothing and rebuilds only what changed. Works as root or
 # through sudo. HUMSYNTH_PRESET=asan selects the sanitizer build; CI=true turns warnings into
 # errors.
 set -euo pipefail
@@ -50,6 +51,23 @@ fi
 werror=OFF
 [ "${CI:-}" = "true" ] && werror=ON
 cmake --preset "$preset" -DHUMSYNTH_WERROR="$werror" >/dev/null
+
+# MuJoCo 3.x for the test that exported models load there too: the npm package mujoco-js (MuJoCo
+# 3.3.8 as WebAssembly) at the version tests/mujoco3/package-lock.json pins, into the build folder,
+# never the source tree. Without npm, or offline, the test skips and says why.
+mujoco3="build/$preset/mujoco3"
+if command -v npm >/dev/null 2>&1 && command -v node >/dev/null 2>&1; then
+  if ! cmp -s tests/mujoco3/package-lock.json "$mujoco3/installed-package-lock.json"; then
+    echo "setup: installing mujoco-js into $mujoco3 (npm)"
+    if (cd "$mujoco3" && npm ci --no-audit --no-fund --loglevel=error); then
+      cp tests/mujoco3/package-lock.json "$mujoco3/installed-package-lock.json"
+    else
+      echo "setup: npm could not install mujoco-js; the MuJoCo 3.x test will be skipped" >&2
+    fi
+  fi
+else
+  echo "setup: no node/npm: the MuJoCo 3.x test will be skipped"
+fi
 cmake --build --preset "$preset" --parallel "$(nproc)"
 
 humsynth="build/$preset/app/humsynth"

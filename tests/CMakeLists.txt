@@ -46,3 +46,19 @@ humsynth_add_test(app_test
 target_compile_definitions(app_test PRIVATE
   HUMSYNTH_BINARY="$<TARGET_FILE:humsynth>" HUMSYNTH_VERSION="${PROJECT_VERSION}")
 add_dependencies(app_test humsynth)
+
+# MuJoCo 3.x: the exported avatar and scene load in MuJoCo 3.3.8 (the npm package mujoco-js, a
+# WebAssembly build, under Node) and agree with 2.2.2. scripts/setup.sh installs the package into
+# the build folder from the pinned package-lock.json; without Node or the package the test skips.
+add_executable(write_reference_models mujoco3/write_reference_models.cc)
+target_link_libraries(write_reference_models PRIVATE humsynth::sim nlohmann_json::nlohmann_json)
+humsynth_set_warnings(write_reference_models)
+set(HUMSYNTH_MUJOCO3_DIR "${CMAKE_BINARY_DIR}/mujoco3")
+configure_file(mujoco3/package.json "${HUMSYNTH_MUJOCO3_DIR}/package.json" COPYONLY)
+configure_file(mujoco3/package-lock.json "${HUMSYNTH_MUJOCO3_DIR}/package-lock.json" COPYONLY)
+add_test(NAME Mujoco3.AvatarAndSceneLoadAndAgreeWithMujoco2
+  COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/mujoco3/run_mujoco3_test.sh"
+    "$<TARGET_FILE:write_reference_models>" "${CMAKE_CURRENT_SOURCE_DIR}/mujoco3/load_mjcf.mjs"
+    "${HUMSYNTH_MUJOCO3_DIR}/node_modules" "${CMAKE_CURRENT_BINARY_DIR}/mujoco3_models")
+set_tests_properties(Mujoco3.AvatarAndSceneLoadAndAgreeWithMujoco2 PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 120)
