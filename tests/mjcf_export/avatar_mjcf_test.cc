@@ -192,75 +192,74 @@ TEST(AvatarToMjcf, WriteAvatarWritesTheSameText) {
   std::filesystem::remove(path);
 }
 
-// Each case breaks one thing and expects an InputError whose message names it.
-void ExpectInputError(const std::function<void(Skeleton&, AvatarOptions&)>& spoil,
-                      const std::vector<std::string>& words) {
+// Breaks one thing in the true skeleton or the options and expects an InputError naming it.
+::testing::AssertionResult Refused(const std::function<void(Skeleton&, AvatarOptions&)>& spoil,
+                                   const std::vector<std::string>& parts) {
   Skeleton s = Truth();
   AvatarOptions options;
   spoil(s, options);
-  try {
-    AvatarToMjcf(s, options);
-    ADD_FAILURE() << "expected InputError mentioning " << words.front();
-  } catch (const InputError& e) {
-    for (const std::string& word : words) EXPECT_THAT(e.what(), HasSubstr(word));
-  }
+  return humsynth::testing::ThrowsInputErrorWith([&] { AvatarToMjcf(s, options); }, parts);
 }
 
 TEST(AvatarToMjcf, MalformedInputIsAnInputErrorNamingThePlace) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "hip_l").center.y() = nan; },
-                   {"joint 'hip_l'", "center", "not finite"});
-  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "knee_r").center.x() = inf; },
-                   {"joint 'knee_r'", "center"});
-  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "neck").center.z() = 1750; },
-                   {"joint 'neck'", "not a position in metres"});
-  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "wrist_l").axes[0] *= 2; },
-                   {"joint 'wrist_l'", "axes[0]", "not a unit vector"});
-  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "elbow_r").axes[1].x() = nan; },
-                   {"joint 'elbow_r'", "axes[1]"});
-  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "ankle_l").axes.clear(); },
-                   {"joint 'ankle_l'", "1 axes, got 0"});
-  ExpectInputError(
+  EXPECT_TRUE(Refused([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "hip_l").center.y() = nan; },
+                      {"joint 'hip_l'", "center", "not finite"}));
+  EXPECT_TRUE(
+      Refused([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "knee_r").center.x() = inf; },
+              {"joint 'knee_r'", "center"}));
+  EXPECT_TRUE(Refused([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "neck").center.z() = 1750; },
+                      {"joint 'neck'", "not a position in metres"}));
+  EXPECT_TRUE(Refused([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "wrist_l").axes[0] *= 2; },
+                      {"joint 'wrist_l'", "axes[0]", "not a unit vector"}));
+  EXPECT_TRUE(
+      Refused([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "elbow_r").axes[1].x() = nan; },
+              {"joint 'elbow_r'", "axes[1]"}));
+  EXPECT_TRUE(Refused([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "ankle_l").axes.clear(); },
+                      {"joint 'ankle_l'", "1 axes, got 0"}));
+  EXPECT_TRUE(Refused(
       [&](Skeleton& s, AvatarOptions&) {
         JointNamed(s, "hip_r").hinge_ranges = {{"hip_r_2", 0.5, -0.5}};
       },
-      {"joint 'hip_r'", "hip_r_2", "min"});
-  ExpectInputError(
+      {"joint 'hip_r'", "hip_r_2", "min"}));
+  EXPECT_TRUE(Refused(
       [&](Skeleton& s, AvatarOptions&) {
         JointNamed(s, "hip_r").hinge_ranges = {{"hip_r_2", nan, 0.5}};
       },
-      {"joint 'hip_r'", "hip_r_2", "not a finite angle"});
-  ExpectInputError(
+      {"joint 'hip_r'", "hip_r_2", "not a finite angle"}));
+  EXPECT_TRUE(Refused(
       [&](Skeleton& s, AvatarOptions&) {
         JointNamed(s, "hip_r").hinge_ranges = {{"knee_r_1", 0.0, 0.5}};
       },
-      {"joint 'hip_r'", "knee_r_1", "names no hinge"});
-  ExpectInputError(
+      {"joint 'hip_r'", "knee_r_1", "names no hinge"}));
+  EXPECT_TRUE(Refused(
       [&](Skeleton& s, AvatarOptions&) {
         s.frame_sites["foot_l"] = synth::DualQuaterniond::FromTranslation({0, nan, 0});
       },
-      {"segment 'foot_l'", "frame site"});
-  ExpectInputError([&](Skeleton& s, AvatarOptions&) { s.segments[4].name = "tail"; },
-                   {"'tail'", "DESIGN.md"});
-  ExpectInputError([&](Skeleton& s, AvatarOptions&) { s.segments[0].parent = "world"; },
-                   {"no root segment"});
-  ExpectInputError(
+      {"segment 'foot_l'", "frame site"}));
+  EXPECT_TRUE(Refused([&](Skeleton& s, AvatarOptions&) { s.segments[4].name = "tail"; },
+                      {"'tail'", "DESIGN.md"}));
+  EXPECT_TRUE(Refused([&](Skeleton& s, AvatarOptions&) { s.segments[0].parent = "world"; },
+                      {"no root segment"}));
+  EXPECT_TRUE(Refused(
       [&](Skeleton& s, AvatarOptions&) {
         s.joints.erase(s.joints.begin() + 1);  // the neck
       },
-      {"segment 'head'", "no joint"});
-  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "knee_l").parent = "pelvis"; },
-                   {"joint 'knee_l'", "hangs from 'thigh_l'"});
-  ExpectInputError([&](Skeleton& s, AvatarOptions&) { s.segments.clear(); }, {"no segments"});
-  ExpectInputError([&](Skeleton&, AvatarOptions& o) { o.mass_kg = 0; }, {"--mass", "0"});
-  ExpectInputError([&](Skeleton&, AvatarOptions& o) { o.mass_kg = nan; }, {"--mass"});
-  ExpectInputError([&](Skeleton&, AvatarOptions& o) { o.range_margin_rad = 0; }, {"range margin"});
-  ExpectInputError([&](Skeleton&, AvatarOptions& o) { o.servo_frequency_hz = inf; },
-                   {"servo frequency"});
+      {"segment 'head'", "no joint"}));
+  EXPECT_TRUE(
+      Refused([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "knee_l").parent = "pelvis"; },
+              {"joint 'knee_l'", "hangs from 'thigh_l'"}));
+  EXPECT_TRUE(Refused([&](Skeleton& s, AvatarOptions&) { s.segments.clear(); }, {"no segments"}));
+  EXPECT_TRUE(Refused([&](Skeleton&, AvatarOptions& o) { o.mass_kg = 0; }, {"--mass", "0"}));
+  EXPECT_TRUE(Refused([&](Skeleton&, AvatarOptions& o) { o.mass_kg = nan; }, {"--mass"}));
+  EXPECT_TRUE(
+      Refused([&](Skeleton&, AvatarOptions& o) { o.range_margin_rad = 0; }, {"range margin"}));
+  EXPECT_TRUE(Refused([&](Skeleton&, AvatarOptions& o) { o.servo_frequency_hz = inf; },
+                      {"servo frequency"}));
   // The message says which skeleton too.
-  ExpectInputError([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "hip_l").center.y() = nan; },
-                   {Truth().source});
+  EXPECT_TRUE(Refused([&](Skeleton& s, AvatarOptions&) { JointNamed(s, "hip_l").center.y() = nan; },
+                      {Truth().source}));
 }
 
 TEST(SceneMjcf, IncludesTheNamedAvatarAndHasAFloorAndLight) {

@@ -25,6 +25,8 @@ namespace {
 using synth::DualQuaterniond;
 using synth::Skeleton;
 
+using humsynth::testing::MatrixNear;
+
 using Avatar = MujocoTest;
 
 // MuJoCo composes body frames in double from offsets and axes written with 17 digits (so read
@@ -146,18 +148,18 @@ TEST_F(Avatar, PartialSkeletonExportsAndLoads) {
 void ExpectReferencePose(const mjModel& m, const mjData& d, const Skeleton& skeleton) {
   const DualQuaterniond& pelvis = skeleton.frame_sites.at("pelvis");
   const int root = RequireId(m, mjOBJ_BODY, "pelvis");
-  EXPECT_LE((Vec3(d.xpos + 3 * root) - pelvis.translation()).norm(), kKinematicsTol);
+  EXPECT_TRUE(MatrixNear(Vec3(d.xpos + 3 * root), pelvis.translation(), kKinematicsTol));
   for (const auto& j : skeleton.joints) {
     const int body = RequireId(m, mjOBJ_BODY, j.child);
-    EXPECT_LE((Vec3(d.xpos + 3 * body) - j.center).norm(), kKinematicsTol) << j.child;
+    EXPECT_TRUE(MatrixNear(Vec3(d.xpos + 3 * body), j.center, kKinematicsTol)) << j.child;
     const Eigen::Quaterniond q(d.xquat[4 * body], d.xquat[4 * body + 1], d.xquat[4 * body + 2],
                                d.xquat[4 * body + 3]);
     EXPECT_LE(q.angularDistance(Eigen::Quaterniond::Identity()), kKinematicsTol) << j.child;
     const std::vector<std::string> hinges = j.joint().hingeNames();
     for (std::size_t h = 0; h < hinges.size(); ++h) {
       const int joint = RequireId(m, mjOBJ_JOINT, hinges[h]);
-      EXPECT_LE((Vec3(d.xaxis + 3 * joint) - j.axes[h]).norm(), kKinematicsTol) << hinges[h];
-      EXPECT_LE((Vec3(d.xanchor + 3 * joint) - j.center).norm(), kKinematicsTol) << hinges[h];
+      EXPECT_TRUE(MatrixNear(Vec3(d.xaxis + 3 * joint), j.axes[h], kKinematicsTol)) << hinges[h];
+      EXPECT_TRUE(MatrixNear(Vec3(d.xanchor + 3 * joint), j.center, kKinematicsTol)) << hinges[h];
     }
   }
   for (const auto& [segment, site] : skeleton.frame_sites) {
@@ -199,11 +201,11 @@ TEST_F(Avatar, RotatedFrameSitesIncludingThePelvisAreKept) {
   }
   for (const auto& j : s.joints) {
     const int body = RequireId(*m, mjOBJ_BODY, j.child);
-    EXPECT_LE((Vec3(d->xpos + 3 * body) - j.center).norm(), kKinematicsTol) << j.child;
+    EXPECT_TRUE(MatrixNear(Vec3(d->xpos + 3 * body), j.center, kKinematicsTol)) << j.child;
     const std::vector<std::string> hinges = j.joint().hingeNames();
     for (std::size_t h = 0; h < hinges.size(); ++h) {
       const int joint = RequireId(*m, mjOBJ_JOINT, hinges[h]);
-      EXPECT_LE((Vec3(d->xaxis + 3 * joint) - j.axes[h]).norm(), kKinematicsTol) << hinges[h];
+      EXPECT_TRUE(MatrixNear(Vec3(d->xaxis + 3 * joint), j.axes[h], kKinematicsTol)) << hinges[h];
     }
   }
 }
@@ -255,7 +257,7 @@ TEST_F(Avatar, MujocoPosesEqualTheSkeletonsKinematicsAtRandomPoses) {
       const std::string segment = end.substr(0, end.size() - 4);
       const Eigen::Vector3d expected = moved.at(segment).transformPoint(reference);
       const Eigen::Vector3d actual = Vec3(d->site_xpos + 3 * RequireId(*m, mjOBJ_SITE, end));
-      EXPECT_LE((actual - expected).norm(), kKinematicsTol) << end;
+      EXPECT_TRUE(MatrixNear(actual, expected, kKinematicsTol)) << end;
     }
   }
 }
@@ -276,7 +278,7 @@ TEST_F(Avatar, SensorsReadTheSitePoses) {
     // framepos copies site_xpos; framequat converts site_xmat back to a quaternion, as SitePose
     // does: both agree to rounding (~1e-16, MUJOCO_NOTES.md), up to the quaternion's sign, which
     // angularDistance ignores.
-    EXPECT_LE((Vec3(p) - pose.translation()).norm(), 1e-14) << name;
+    EXPECT_TRUE(MatrixNear(Vec3(p), pose.translation(), 1e-14)) << name;
     const Eigen::Quaterniond sensed(q[0], q[1], q[2], q[3]);
     EXPECT_LE(sensed.angularDistance(pose.rotation()), 1e-14) << name;
   }
