@@ -106,7 +106,8 @@ TEST(Cli, SynthWritesTheDesignedFiles) {
   const std::string dir = TempDir("synth");
   ASSERT_EQ(RunHumsynth("generate --motion rom --frames 240 --noise 0.5 -o " + dir + "/in").status,
             0);
-  const CommandResult run = RunHumsynth("synth " + dir + "/in/capture.trc -o " + dir + "/out");
+  const CommandResult run =
+      RunHumsynth("synth " + dir + "/in/capture.trc --mass 82.5 -o " + dir + "/out");
   ASSERT_EQ(run.status, 0) << run.output;
   for (const char* joint :
        {"neck", "shoulder_l", "elbow_r", "wrist_l", "hip_r", "knee_l", "ankle_r"}) {
@@ -120,6 +121,8 @@ TEST(Cli, SynthWritesTheDesignedFiles) {
   EXPECT_EQ(
       std::system(("grep -q '<include file=\"avatar.xml\"/>' " + dir + "/out/scene.xml").c_str()),
       0);
+  EXPECT_EQ(std::system(("grep -q 'for 82.5 kg' " + dir + "/out/avatar.xml").c_str()), 0);
+  EXPECT_EQ(std::system(("grep -q '<body name=\"foot_r\"' " + dir + "/out/avatar.xml").c_str()), 0);
   // trajectory.csv: a header and one row per capture frame.
   EXPECT_EQ(std::system(("test $(wc -l < " + dir + "/out/trajectory.csv) -eq 241").c_str()), 0);
   const CommandResult bad = RunHumsynth("synth " + dir + "/in/capture.trc --topology " + dir +
@@ -128,19 +131,14 @@ TEST(Cli, SynthWritesTheDesignedFiles) {
   EXPECT_THAT(bad.output, HasSubstr("absent.json"));
 }
 
-TEST(Cli, SynthWritesTheAvatarForTheGivenMass) {
+TEST(Cli, SynthRefusesABadMassBeforeSynthesizing) {
   const std::string dir = TempDir("mass");
-  ASSERT_EQ(RunHumsynth("generate --motion legs --frames 60 -o " + dir + "/in").status, 0);
-  const CommandResult run =
-      RunHumsynth("synth " + dir + "/in/capture.c3d --mass 82.5 -o " + dir + "/out");
-  ASSERT_EQ(run.status, 0) << run.output;
-  EXPECT_EQ(std::system(("grep -q 'for 82.5 kg' " + dir + "/out/avatar.xml").c_str()), 0);
-  EXPECT_EQ(std::system(("grep -q '<body name=\"foot_r\"' " + dir + "/out/avatar.xml").c_str()), 0);
+  ASSERT_EQ(RunHumsynth("generate --frames 20 -o " + dir + "/in").status, 0);
   const CommandResult bad =
-      RunHumsynth("synth " + dir + "/in/capture.c3d --mass 0 -o " + dir + "/out2");
+      RunHumsynth("synth " + dir + "/in/capture.c3d --mass 0 -o " + dir + "/out");
   EXPECT_EQ(bad.status, 2);
   EXPECT_THAT(bad.output, HasSubstr("--mass"));
-  EXPECT_NE(std::system(("test -e " + dir + "/out2/skeleton.json").c_str()), 0);
+  EXPECT_NE(std::system(("test -e " + dir + "/out/skeleton.json").c_str()), 0);
 }
 
 TEST(Cli, SynthSaysWhatTheDataCannotTellAndComparesTopologies) {

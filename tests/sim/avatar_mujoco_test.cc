@@ -142,6 +142,20 @@ TEST_F(Avatar, PartialSkeletonExportsAndLoads) {
   ExpectDesignedObjects(*alone, pelvis);
 }
 
+TEST_F(Avatar, SphericalLumbarGivesTheThoraxThreeHingesFirst) {
+  // A topology file may make the lumbar S (DESIGN.md): its hinges come first in trajectory.csv.
+  Skeleton s = Truth();
+  synth::SkeletonJoint& lumbar = s.joints.front();
+  ASSERT_EQ(lumbar.name, "lumbar");
+  lumbar.type = synth::JointType::kSpherical;
+  lumbar.axes = {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitZ()};
+  ModelPtr m = Load(s);
+  ExpectDesignedObjects(*m, s);
+  EXPECT_EQ(m->jnt_qposadr[RequireId(*m, mjOBJ_JOINT, "lumbar_1")], 7);
+  EXPECT_EQ(m->jnt_bodyid[RequireId(*m, mjOBJ_JOINT, "lumbar_3")],
+            RequireId(*m, mjOBJ_BODY, "thorax"));
+}
+
 // Body origins at the joint centres (the pelvis at its frame), every frame world-aligned, hinges
 // along the skeleton's axes through the centres: at qpos0 and at the keyframe, which are the
 // reference pose.
