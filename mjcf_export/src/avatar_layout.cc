@@ -68,8 +68,8 @@ bool IsChainEnd(const std::string& segment) {
 }
 
 // Capsule radius as a fraction of the segment's length: drawn and collided proportions of an
-// average adult, not used for mass or inertia (those are de Leva's). The foot's is small enough
-// that a foot flat on the floor at the reference pose does not reach below its sole.
+// average adult, not used for mass or inertia (those are de Leva's). The foot's is kept thin
+// because the foot capsule runs from the ankle to the toe point, above the sole.
 double CapsuleRadiusFraction(const std::string& segment) {
   static const std::map<std::string, double> fractions = {
       {"pelvis", 0.45}, {"thorax", 0.2}, {"head", 0.35},  {"upper_arm", 0.14}, {"forearm", 0.12},
@@ -270,37 +270,61 @@ Eigen::Vector3d ClosestOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d
   return a + t * ab;
 }
 
-}  // namespace
+// The skeleton's tree with each body's proximal joint (null for the root), for the steps below.
+struct Tree {
+  AvatarLayout layout;
+  std::vector<const SkeletonJoint*> proximal_joint;  // per body
 
-AvatarLayout LayOutAvatar(const synth::Skeleton& skeleton, const AvatarOptions& options) {
-  options.Validate();
-  const Validator check(skeleton);
-  std::vector<const SkeletonJoint*> proximal_joint;
-  AvatarLayout layout = BuildTree(skeleton, check, proximal_joint);
-  layout.lateral_world = Lateral(skeleton);
-  std::vector<AvatarBody>& bodies = layout.bodies;
-  auto child_joint = [&](const AvatarBody& body,
-                         const std::string& segment) -> const SkeletonJoint* {
+  const SkeletonJoint* childJoint(const AvatarBody& body, const std::string& segment) const {
     for (int c : body.children) {
-      if (bodies[c].name == segment) return proximal_joint[c];
+      if (layout.bodies[c].name == segment) return proximal_joint[c];
     }
     return nullptr;
-  };
-  auto frame_site = [&](const std::string& segment) -> std::optional<DualQuaterniond> {
-    const auto it = skeleton.frame_sites.find(segment);
-    if (it == skeleton.frame_sites.end()) return std::nullopt;
-    return it->second;
-  };
+  }
+};
 
-  // Frames and each segment's axis, parents first.
+// Pelvis: de Leva's lower trunk runs from the lumbar joint down to the hip centres' midpoint;
+// with one of the two missing, the pelvis frame (near the middle) mirrors the other.
+void PelvisAxis(const Tree& tree, AvatarBody& body) {
+  const Eigen::Vector3d origin = body.T_world_body.translation();
+  std::vector<Eigen::Vector3d> hips;
+  const SkeletonJoint* up = nullptr;
+  for (int c : body.children) {
+    if (BaseName(tree.layout.bodies[c].name) == "thigh") {
+      hips.push_back(tree.proximal_joint[c]->center);
+    } else if (tree.layout.bodies[c].name == "thorax") {
+      up = tree.proximal_joint[c];
+    }
+  }
+  if (up && !hips.empty()) {
+    body.proximal = up->center;
+    body.distal = Mean(hips);
+  } else if (!hips.empty()) {
+    body.distal = Mean(hips);
+    body.proximal = Along(body.distal, origin - body.distal, 2.0 * (origin - body.distal).norm());
+  } else if (up) {
+    body.proximal = up->center;
+    body.distal = Along(up->center, origin - up->center, 2.0 * (origin - up->center).norm());
+  } else {
+    body.proximal = origin + 0.5 * kStubLengthM * Eigen::Vector3d::UnitZ();
+    body.distal = origin - 0.5 * kStubLengthM * Eigen::Vector3d::UnitZ();
+  }
+}
+
+// Body frames, frame sites and each segment's axis (proximal → distal point), parents first.
+void PlaceSegments(const synth::Skeleton& skeleton, const AvatarOptions& options, Tree& tree) {
+  std::vector<AvatarBody>& bodies = tree.layout.bodies;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     AvatarBody& body = bodies[b];
-    const SkeletonJoint* joint = proximal_joint[b];
-    const std::optional<DualQuaterniond> site = frame_site(body.name);
+    const SkeletonJoint* joint = tree.proximal_joint[b];
+    const auto found = skeleton.frame_sites.find(body.name);
+    const std::optional<DualQuaterniond> site =
+        found == skeleton.frame_sites.end() ? std::nullopt : std::optional(found->second);
     if (!joint) {
-      // The root: its frame is the pelvis segment frame (root qpos = trajectory root).
+      // The root's frame is the pelvis segment frame, so its free joint's qpos is the captured
+      // root pose; without one, the middle of its children's joints.
       std::vector<Eigen::Vector3d> centres;
-      for (int c : body.children) centres.push_back(proximal_joint[c]->center);
+      for (int c : body.children) centres.push_back(tree.proximal_joint[c]->center);
       body.T_world_body = site ? *site
                                : DualQuaterniond::FromTranslation(
                                      centres.empty() ? Eigen::Vector3d::Zero() : Mean(centres));
@@ -310,37 +334,13 @@ AvatarLayout LayOutAvatar(const synth::Skeleton& skeleton, const AvatarOptions& 
       body.T_world_body = DualQuaterniond::FromTranslation(joint->center);
     }
     body.T_world_frame_site = site.value_or(body.T_world_body);
-    const Eigen::Vector3d origin = body.T_world_body.translation();
 
     if (!joint) {
-      // Pelvis: de Leva's lower trunk runs from the lumbar joint down to the hip centres' midpoint.
-      std::vector<Eigen::Vector3d> hips;
-      const SkeletonJoint* up = nullptr;
-      for (int c : body.children) {
-        if (BaseName(bodies[c].name) == "thigh") {
-          hips.push_back(proximal_joint[c]->center);
-        } else if (bodies[c].name == "thorax") {
-          up = proximal_joint[c];
-        }
-      }
-      if (up && !hips.empty()) {
-        body.proximal = up->center;
-        body.distal = Mean(hips);
-      } else if (!hips.empty()) {
-        body.distal = Mean(hips);
-        body.proximal =
-            Along(body.distal, origin - body.distal, 2.0 * (origin - body.distal).norm());
-      } else if (up) {
-        body.proximal = up->center;
-        body.distal = Along(up->center, origin - up->center, 2.0 * (origin - up->center).norm());
-      } else {
-        body.proximal = origin + 0.5 * kStubLengthM * Eigen::Vector3d::UnitZ();
-        body.distal = origin - 0.5 * kStubLengthM * Eigen::Vector3d::UnitZ();
-      }
+      PelvisAxis(tree, body);
     } else {
       body.proximal = joint->center;
       const std::string main = MainChild(body.name);
-      const SkeletonJoint* distal_joint = main.empty() ? nullptr : child_joint(body, main);
+      const SkeletonJoint* distal_joint = main.empty() ? nullptr : tree.childJoint(body, main);
       if (distal_joint) {
         body.distal = distal_joint->center;
       } else if (site && (site->translation() - joint->center).norm() >= kMinSegmentLengthM) {
@@ -357,36 +357,44 @@ AvatarLayout LayOutAvatar(const synth::Skeleton& skeleton, const AvatarOptions& 
     }
     if (IsChainEnd(body.name)) body.chain_end_world = body.distal;
   }
+}
 
-  // Mass properties from de Leva, and the capsules.
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    AvatarBody& body = bodies[b];
+// De Leva's mass, centre of mass and principal inertia, and the capsules along each segment.
+void AddMassAndCapsules(const AvatarOptions& options, Tree& tree) {
+  std::vector<AvatarBody>& bodies = tree.layout.bodies;
+  for (AvatarBody& body : bodies) {
     const SegmentInertia& table = *DeLevaSegmentInertia(body.name);
+    const double length = (body.distal - body.proximal).norm();
     body.mass = options.mass_kg * table.mass_fraction;
     body.com_world = body.proximal + table.com_fraction * (body.distal - body.proximal);
-    const double length = (body.distal - body.proximal).norm();
     auto moment = [&](double radius) { return body.mass * std::pow(radius * length, 2); };
     body.principal_moments = {moment(table.radius_anteroposterior),
                               moment(table.radius_mediolateral), moment(table.radius_longitudinal)};
-    body.principal_axes_world = PrincipalAxes(body.proximal, body.distal, layout.lateral_world);
+    body.principal_axes_world =
+        PrincipalAxes(body.proximal, body.distal, tree.layout.lateral_world);
     body.inertia_world = body.principal_axes_world * body.principal_moments.asDiagonal() *
                          body.principal_axes_world.transpose();
-    const double radius = CapsuleRadiusFraction(body.name) * (body.distal - body.proximal).norm();
+
+    const double radius = CapsuleRadiusFraction(body.name) * length;
     body.capsules.push_back({body.name + "_capsule", body.proximal, body.distal, radius});
     const std::string main = MainChild(body.name);
     for (int c : body.children) {
       if (bodies[c].name == main) continue;
-      const Eigen::Vector3d to = proximal_joint[c]->center;
+      const Eigen::Vector3d to = tree.proximal_joint[c]->center;
       const Eigen::Vector3d from = ClosestOnSegment(body.proximal, body.distal, to);
       if ((to - from).norm() < kMinSegmentLengthM) continue;
       body.capsules.push_back(
           {body.name + "_to_" + bodies[c].name, from, to, kSideCapsuleRadiusScale * radius});
     }
   }
+}
 
-  // Hinges: ranges, and the inertia each one moves (for its servo gain).
+// Each hinge's range and the inertia it moves about its axis (for its servo gain): everything
+// in its body's subtree, each body's own moment about the axis plus m·(distance to the axis)².
+void AddHinges(const AvatarOptions& options, Tree& tree) {
+  std::vector<AvatarBody>& bodies = tree.layout.bodies;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
-    const SkeletonJoint* joint = proximal_joint[b];
+    const SkeletonJoint* joint = tree.proximal_joint[b];
     if (!joint) continue;
     std::vector<int> subtree = {static_cast<int>(b)};
     for (std::size_t k = 0; k < subtree.size(); ++k) {
@@ -413,7 +421,20 @@ AvatarLayout LayOutAvatar(const synth::Skeleton& skeleton, const AvatarOptions& 
       bodies[b].hinges.push_back(std::move(hinge));
     }
   }
-  return layout;
+}
+
+}  // namespace
+
+AvatarLayout LayOutAvatar(const synth::Skeleton& skeleton, const AvatarOptions& options) {
+  options.Validate();
+  const Validator check(skeleton);
+  Tree tree;
+  tree.layout = BuildTree(skeleton, check, tree.proximal_joint);
+  tree.layout.lateral_world = Lateral(skeleton);
+  PlaceSegments(skeleton, options, tree);
+  AddMassAndCapsules(options, tree);
+  AddHinges(options, tree);
+  return std::move(tree.layout);
 }
 
 }  // namespace humsynth::mjcf::internal
