@@ -20,6 +20,7 @@ humsynth_add_library(synth
     src/bvh.cc
     src/c3d_reader.cc
     src/c3d_writer.cc
+    src/csv_reader.cc
     "${CMAKE_CURRENT_BINARY_DIR}/embedded_marker_sets.cc"
     src/error_metric.cc
     src/example_chains.cc
@@ -35,9 +36,11 @@ humsynth_add_library(synth
     src/performer.cc
     src/performer_files.cc
     src/segment_fit.cc
+    src/segments_csv_reader.cc
     src/skeleton.cc
     src/skeleton_synthesis.cc
     src/trajectory.cc
+    src/trajectory_reader.cc
     src/two_marker_segments.cc
     src/segment_frames.cc
     src/topology_comparison.cc

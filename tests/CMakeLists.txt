@@ -20,10 +20,12 @@ humsynth_add_test(synth_test
     synth/marker_set_test.cc
     synth/performer_test.cc
     synth/segment_fit_test.cc
+    synth/segments_csv_test.cc
     synth/shared_segment_frames_test.cc
     synth/skeleton_synthesis_test.cc
     synth/skeleton_test.cc
     synth/topology_comparison_test.cc
+    synth/trajectory_reader_test.cc
     synth/trc_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)
 
