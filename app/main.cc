@@ -1,6 +1,7 @@
 // humsynth: the command-line program, a thin layer over the synth, mjcf_export and sim libraries.
 
 #include <humsynth/synth/input_error.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <exception>
@@ -8,6 +9,7 @@
 
 #include "generate_command.h"
 #include "inspect_command.h"
+#include "replay_command.h"
 #include "self_check.h"
 #include "synth_command.h"
 
@@ -122,6 +124,38 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   synth_cmd->add_option("-o,--output", synth.output, "output folder")->required();
 
+  humsynth::app::ReplayCommandOptions replay;
+  CLI::App* replay_cmd = app.add_subcommand(
+      "replay",
+      "replay DIR's trajectory on its avatar in MuJoCo and measure how closely it follows the "
+      "capture (tracking.csv, tracking.json)");
+  replay_cmd
+      ->add_option("dir", replay.dir, "a folder with avatar.xml, trajectory.csv, segments.csv")
+      ->required();
+  replay_cmd
+      ->add_option("--root", replay.root,
+                   "fixed: pelvis held, poses compared in its frame; driven: pelvis follows the "
+                   "captured root")
+      ->check(CLI::IsMember({"fixed", "driven"}))
+      ->capture_default_str();
+  replay_cmd
+      ->add_option("--mode", replay.mode,
+                   "kinematic: set the angles, kinematics only; dynamic: step the physics under "
+                   "position control; both")
+      ->check(CLI::IsMember({"kinematic", "dynamic", "both"}))
+      ->capture_default_str();
+  replay_cmd->add_option("--gravity", replay.gravity, "on or off")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  replay_cmd->add_option("--timestep", replay.timestep_s,
+                         "simulation step, s (default: the avatar's own)");
+  replay_cmd
+      ->add_option("--feed-forward", replay.feed_forward,
+                   "what the servos get besides the target angle: none, velocity (damping "
+                   "compensation) or inverse (also the inverse-dynamics torques)")
+      ->check(CLI::IsMember({"none", "velocity", "inverse"}))
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -139,6 +173,11 @@ int main(int argc, char** argv) {
     if (synth_cmd->parsed()) {
       if (reference_frame >= 0) synth.capture.reference_frame = reference_frame;
       humsynth::app::RunSynth(synth, std::cout, std::cerr);
+      return 0;
+    }
+    if (replay_cmd->parsed()) {
+      replay.progress = isatty(STDERR_FILENO) != 0;
+      humsynth::app::RunReplay(replay, std::cout, std::cerr);
       return 0;
     }
     if (generate_cmd->parsed()) {

@@ -3,5 +3,11 @@ humsynth_add_library(sim
   SOURCES
     src/chain_kinematics.cc
     src/mujoco_model.cc
+    src/reference_motion.cc
+    src/replay.cc
+    src/replay_binding.cc
+    src/tracking_files.cc
+    src/tracking_measure.cc
   PUBLIC_LIBS humsynth::mjcf_export mujoco::mujoco
+  PRIVATE_LIBS nlohmann_json::nlohmann_json
 )

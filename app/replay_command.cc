@@ -1,0 +1,102 @@
+#include "replay_command.h"
+
+#include <humsynth/sim/replay.h>
+#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/segments_csv.h>
+#include <humsynth/synth/trajectory.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+namespace humsynth::app {
+namespace {
+
+void PrintRun(const sim::ReplayRun& run, double seconds, std::ostream& out) {
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "%s replay (root %s, gravity %s, step %.4g s): %zu frames, %d %s in %.2f s\n",
+                sim::ReplayModeName(run.mode).c_str(), sim::RootModeName(run.root).c_str(),
+                run.gravity ? "on" : "off", run.timestep_s, run.time_s.size(), run.steps,
+                run.mode == sim::ReplayMode::kDynamic ? "steps" : "poses", seconds);
+  out << line;
+  std::snprintf(line, sizeof line, "  %-12s %10s %10s %10s %10s %8s\n", "chain/end", "pos rms mm",
+                "pos p95 mm", "pos max mm", "rot rms °", "frames");
+  out << line;
+  auto row = [&](const std::string& name, const sim::TrackingSummary& s) {
+    std::snprintf(line, sizeof line, "  %-12s %10.3f %10.3f %10.3f %10.3f %8d\n", name.c_str(),
+                  1e3 * s.pos_rms_m, 1e3 * s.pos_p95_m, 1e3 * s.pos_max_m,
+                  s.rot_rms_rad * 180.0 / M_PI, s.frames);
+    out << line;
+  };
+  for (const auto& [name, summary] : run.chains) row(name, summary);
+  for (const auto& [name, summary] : run.ends) row(name, summary);
+}
+
+void LogRun(const sim::ReplayRun& run, std::ostream& log) {
+  const std::string mode = sim::ReplayModeName(run.mode);
+  for (const std::string& note : run.notes) log << "replay " << mode << ": " << note << "\n";
+  for (const auto& [warning, count] : run.divergence.warning_counts) {
+    log << "replay " << mode << ": MuJoCo warning " << warning << " raised " << count << " times\n";
+  }
+  for (const std::string& message : run.divergence.messages) {
+    log << "replay " << mode << ": MuJoCo: " << message << "\n";
+  }
+  if (run.divergence.diverged) {
+    log << "replay " << mode << ": DIVERGED at t = " << run.divergence.time_s
+        << " s; the report covers the frames before it\n";
+  }
+}
+
+}  // namespace
+
+void RunReplay(const ReplayCommandOptions& options, std::ostream& out, std::ostream& log) {
+  sim::ReplayOptions replay;
+  replay.root = sim::ParseRootMode(options.root, "--root");
+  if (options.gravity != "on" && options.gravity != "off") {
+    throw InputError("--gravity: '" + options.gravity + "' is not on or off");
+  }
+  replay.gravity = options.gravity == "on";
+  replay.timestep_s = options.timestep_s;
+  replay.feed_forward = sim::ParseFeedForward(options.feed_forward, "--feed-forward");
+  replay.Validate();
+  std::vector<sim::ReplayMode> modes;
+  if (options.mode == "both") {
+    modes = {sim::ReplayMode::kKinematic, sim::ReplayMode::kDynamic};
+  } else {
+    modes = {sim::ParseReplayMode(options.mode, "--mode")};
+  }
+
+  const std::filesystem::path dir(options.dir);
+  sim::ReplayFileNames files;
+  files.model = (dir / "avatar.xml").string();
+  files.trajectory = (dir / "trajectory.csv").string();
+  files.segments = (dir / "segments.csv").string();
+  const sim::ModelPtr model = sim::LoadModelFromFile(files.model);
+  for (const std::string& warning : sim::TakeMujocoWarnings()) log << "MuJoCo: " << warning << "\n";
+  const sim::Replayer replayer(*model, synth::ReadTrajectory(files.trajectory),
+                               synth::ReadSegmentFramesCsv(files.segments), files);
+
+  std::vector<sim::ReplayRun> runs;
+  for (sim::ReplayMode mode : modes) {
+    if (options.progress) {
+      const std::string name = sim::ReplayModeName(mode);
+      replay.progress = [&log, name](double fraction) {
+        char line[64];
+        std::snprintf(line, sizeof line, "\rreplay %s: %3.0f%%", name.c_str(), 100 * fraction);
+        log << line << std::flush;
+      };
+    }
+    const auto start = std::chrono::steady_clock::now();
+    runs.push_back(replayer.Run(mode, replay));
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (options.progress) log << "\r                         \r" << std::flush;
+    LogRun(runs.back(), log);
+    PrintRun(runs.back(), seconds, out);
+  }
+  sim::WriteTrackingFiles(options.dir, runs);
+  out << "wrote " << options.dir << "/{tracking.csv,tracking.json}\n";
+}
+
+}  // namespace humsynth::app

@@ -1,0 +1,180 @@
+#pragma once
+
+/// Replaying a synthesized motion on its MJCF avatar in MuJoCo, and how closely the simulated body
+/// follows the capture (DESIGN.md: tracking.csv, tracking.json).
+///
+/// Two modes split the total error: `kinematic` sets the joint angles directly and runs only
+/// mj_kinematics, so its error is what synthesis lost; `dynamic` steps the physics with the
+/// position actuators following the trajectory, so dynamic minus kinematic is what control lost.
+///
+/// Frames: trajectory.csv's root is world ← pelvis segment frame (the site `pelvis_frame`), so the
+/// pelvis body is placed at root · (pelvis body ← pelvis_frame)⁻¹, read from the model. With the
+/// root `fixed` the pelvis stays at the model's reference pose and every pose, simulated and
+/// captured, is compared in the pelvis segment frame; with it `driven` the pelvis pose and velocity
+/// are set from the captured root before every step (identical across MuJoCo versions, unlike a
+/// mocap weld) and poses are compared in the world.
+
+#include <humsynth/sim/mujoco_model.h>
+#include <humsynth/synth/error_metric.h>
+#include <humsynth/synth/segment_frames.h>
+#include <humsynth/synth/trajectory.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace humsynth::sim {
+namespace internal {
+struct ReplayBinding;
+}
+
+enum class RootMode { kFixed, kDriven };
+enum class ReplayMode { kKinematic, kDynamic };
+/// What the actuators are given besides the interpolated target angle (see ReplayOptions).
+enum class FeedForward { kNone, kVelocity, kInverseDynamics };
+
+/// "fixed"/"driven", "kinematic"/"dynamic", "none"/"velocity"/"inverse".
+std::string RootModeName(RootMode root);
+std::string ReplayModeName(ReplayMode mode);
+std::string FeedForwardName(FeedForward feed_forward);
+/// Inverses of the above; throw InputError naming `where` and the accepted words.
+RootMode ParseRootMode(const std::string& name, const std::string& where);
+ReplayMode ParseReplayMode(const std::string& name, const std::string& where);
+FeedForward ParseFeedForward(const std::string& name, const std::string& where);
+
+struct ReplayOptions {
+  RootMode root = RootMode::kDriven;
+  bool gravity = true;
+  /// Simulation step in seconds; 0 keeps the model's own `<option timestep>`.
+  double timestep_s = 0.0;
+  /// MuJoCo 2.2.2's `<position>` servo has only kp, and the avatar damps with joint damping b.
+  /// The actuator's target is therefore offset by (b·q̇_ref + τ_ff)/kp, so the joint feels
+  /// kp·(q_ref − q) + b·(q̇_ref − q̇) + τ_ff: `kVelocity` adds the velocity term (damping no longer
+  /// drags the motion behind), `kInverseDynamics` also τ_ff, the hinge torques mj_inverse says the
+  /// captured motion needs, with the matching root wrench applied to the root (gravity and
+  /// inertia no longer bend the limbs away from the target).
+  FeedForward feed_forward = FeedForward::kInverseDynamics;
+  /// Called now and then with the fraction done, 0..1 (a progress line); may be empty.
+  std::function<void(double)> progress;
+
+  /// Throws InputError naming the bad option.
+  void Validate() const;
+};
+
+/// RMS, 95th percentile (nearest rank) and maximum of the per-frame errors of one site or chain,
+/// over the frames where the capture tracked it.
+struct TrackingSummary {
+  int frames = 0;  ///< samples compared
+  double pos_rms_m = 0.0;
+  double pos_p95_m = 0.0;
+  double pos_max_m = 0.0;
+  double rot_rms_rad = 0.0;
+  double rot_max_rad = 0.0;
+  double dq_rms = 0.0;
+};
+
+/// A hinge's generalized force over the replay, N·m.
+struct TorqueSummary {
+  double peak_nm = 0.0;  ///< largest magnitude
+  double rms_nm = 0.0;
+};
+
+/// What MuJoCo said went wrong while stepping: its d->warning counters and messages.
+struct DivergenceReport {
+  bool diverged = false;  ///< a bad qpos/qvel/qacc reset the simulation; stepping stopped there
+  double time_s = 0.0;    ///< when it diverged
+  std::map<std::string, int> warning_counts;  ///< mjtWarning name (e.g. "mjWARN_BADQACC") → count
+  std::vector<std::string> messages;          ///< MuJoCo's own warning texts
+};
+
+/// A site compared with the capture: a `<segment>_frame` or a chain end.
+struct TrackingTarget {
+  std::string name;     ///< the segment's name, or the end's site name (e.g. "hand_l_end")
+  std::string site;     ///< the MJCF site
+  std::string segment;  ///< the captured segment it is compared with
+  bool end = false;
+  /// end: the captured frame is composed with this (segment frame ← end site), the offset the model
+  /// puts between the two sites (both on the distal segment's body).
+  synth::DualQuaterniond offset;
+};
+
+/// One mode's replay.
+struct ReplayRun {
+  ReplayMode mode = ReplayMode::kKinematic;
+  RootMode root = RootMode::kDriven;
+  bool gravity = true;
+  /// dynamic: the simulation step; kinematic: the capture's frame interval (poses are set frame
+  /// by frame).
+  double timestep_s = 0.0;
+  FeedForward feed_forward = FeedForward::kNone;  ///< dynamic only
+  std::vector<TrackingTarget> targets;            ///< segments first, then chain ends
+  std::vector<double> time_s;                     ///< per compared frame
+  /// Frame-major, errors[frame * targets.size() + k]; all NaN where the capture did not track it.
+  std::vector<synth::DisplacementError> errors;
+  std::map<std::string, TrackingSummary> segments, ends, chains;
+  std::vector<std::string> hinges;  ///< the trajectory's hinges, order of the torque vectors
+  std::vector<TorqueSummary> actuator_torque;  ///< dynamic only: actuator forces, every step
+  std::vector<TorqueSummary> inverse_torque;   ///< mj_inverse of the captured motion, every frame
+  DivergenceReport divergence;
+  int steps = 0;                   ///< mj_step calls (dynamic) or poses set (kinematic)
+  std::vector<std::string> notes;  ///< plain words: sites left out, root gaps bridged, …
+};
+
+/// The chains of DESIGN.md and what each pools: `head` (head, head_end), `arm_l` (upper_arm_l,
+/// forearm_l, hand_l, hand_l_end), `arm_r`, `leg_l` (thigh_l, shank_l, foot_l, foot_l_end),
+/// `leg_r`. A chain's summary pools every sample of its targets.
+const std::map<std::string, std::vector<std::string>>& TrackingChains();
+
+/// The files a replay reads, named in its messages.
+struct ReplayFileNames {
+  std::string model = "avatar.xml";
+  std::string trajectory = "trajectory.csv";
+  std::string segments = "segments.csv";
+};
+
+/// A model bound to a trajectory and the captured segment frames, ready to replay in either mode.
+class Replayer {
+ public:
+  /// Binds trajectory columns to the model's hinges and actuators by name and the captured
+  /// segments to the sites. Throws InputError naming the files for: a hinge the model lacks or
+  /// the trajectory lacks, a joint that is neither the free `root` on `pelvis` nor a hinge, an
+  /// actuator that is not a position servo on its own hinge, no `pelvis_frame` site, a frame count
+  /// or times that differ between the trajectory and the segments, and a NaN (empty) hinge angle
+  /// (named by frame and column: MuJoCo would silently zero every control). `model` is copied.
+  Replayer(const mjModel& model, synth::Trajectory trajectory, synth::SegmentFrames segments,
+           ReplayFileNames files = {});
+
+  /// Replays every frame of the trajectory. Throws InputError for invalid options or (driven)
+  /// a root unknown in every frame; MujocoError if MuJoCo fails.
+  ReplayRun Run(ReplayMode mode, const ReplayOptions& options) const;
+
+  ~Replayer();
+  Replayer(Replayer&&) noexcept;
+  Replayer& operator=(Replayer&&) noexcept;
+
+  /// Segments then chain ends, each with its captured track; sites absent from the model or
+  /// segments never tracked are left out (see notes()).
+  const std::vector<TrackingTarget>& targets() const;
+  /// Plain words about what the binding left out.
+  const std::vector<std::string>& notes() const;
+  const mjModel& model() const;
+
+ private:
+  std::unique_ptr<internal::ReplayBinding> binding_;
+};
+
+/// tracking.csv: `mode,frame,time` then `<target>_pos_m,<target>_rot_rad,<target>_dq` for every
+/// target, one row per compared frame of each run, empty cells where the capture did not track
+/// the target. All runs must have the same targets.
+std::string TrackingCsv(const std::vector<ReplayRun>& runs);
+/// tracking.json (`humsynth.tracking/1`): one object per run keyed by its mode, each with `root`,
+/// `gravity`, `timestep`, `segments`, `ends`, `chains` (name → pos_rms_m, pos_p95_m, pos_max_m,
+/// rot_rms_rad, rot_max_rad, dq_rms, frames), `torques` (`inverse` and, dynamic, `actuator`:
+/// hinge → peak_nm, rms_nm), `divergence` and `notes`.
+std::string TrackingJson(const std::vector<ReplayRun>& runs);
+/// Both files into `dir`, each written atomically.
+void WriteTrackingFiles(const std::string& dir, const std::vector<ReplayRun>& runs);
+
+}  // namespace humsynth::sim

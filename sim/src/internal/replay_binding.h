@@ -1,0 +1,41 @@
+#pragma once
+
+// What a Replayer knows once it has matched the trajectory and the captured segments to a model.
+
+#include <humsynth/sim/mujoco_model.h>
+#include <humsynth/sim/replay.h>
+
+#include <string>
+#include <vector>
+
+namespace humsynth::sim::internal {
+
+struct ReplayBinding {
+  ModelPtr model;
+  synth::Trajectory trajectory;
+  synth::SegmentFrames segments;
+  ReplayFileNames files;
+
+  // Per trajectory hinge, in trajectory order.
+  std::vector<int> hinge_qpos, hinge_dof;
+  std::vector<int> hinge_actuator;  // -1 where the model has no actuator for it
+  std::vector<std::string> missing_actuators;
+  int root_qpos = 0;  // the free joint `root`: 7 qpos (x y z qw qx qy qz), 6 dofs
+  int root_dof = 0;
+  int pelvis_site = -1;
+  synth::DualQuaterniond body_from_pelvis_site;  // pelvis body ← pelvis_frame
+
+  std::vector<TrackingTarget> targets;
+  std::vector<int> target_site;
+  std::vector<const synth::SegmentTrack*> target_track;
+  const synth::SegmentTrack* pelvis_track = nullptr;  // null when the pelvis is never tracked
+  std::vector<std::string> notes;
+};
+
+/// See Replayer's constructor.
+void Bind(ReplayBinding& binding);
+
+/// A site's pose in its body (body ← site) from the model's site_pos and site_quat.
+synth::DualQuaterniond SiteInBody(const mjModel& model, int site);
+
+}  // namespace humsynth::sim::internal

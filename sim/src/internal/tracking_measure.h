@@ -1,0 +1,40 @@
+#pragma once
+
+// Comparing a simulated pose of the avatar with the captured segment frames, and summarising the
+// per-frame errors of a run.
+
+#include <humsynth/sim/replay.h>
+
+#include <vector>
+
+#include "replay_binding.h"
+
+namespace humsynth::sim::internal {
+
+/// Appends one frame's errors (one per target) to `run.errors`: the sites of `data` (after
+/// mj_kinematics) against capture frame `frame`, in the world (driven) or the pelvis segment
+/// frame (fixed). NaN where the capture does not track the target's segment, or (fixed) the
+/// pelvis, in that frame.
+void MeasureFrame(const ReplayBinding& binding, const mjData& data, int frame, RootMode root,
+                  ReplayRun& run);
+
+/// Fills run.segments, run.ends and run.chains from run.errors.
+void Summarise(ReplayRun& run);
+
+/// Running peak and RMS of each hinge's generalized force.
+class TorqueAccumulator {
+ public:
+  explicit TorqueAccumulator(std::size_t hinges) : sum_squares_(hinges, 0.0), peak_(hinges, 0.0) {}
+  void Add(std::size_t hinge, double value) {
+    sum_squares_[hinge] += value * value;
+    peak_[hinge] = std::max(peak_[hinge], std::abs(value));
+  }
+  void Count() { ++samples_; }
+  std::vector<TorqueSummary> Summary() const;
+
+ private:
+  std::vector<double> sum_squares_, peak_;
+  long samples_ = 0;
+};
+
+}  // namespace humsynth::sim::internal

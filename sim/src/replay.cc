@@ -1,0 +1,295 @@
+#include <humsynth/sim/replay.h>
+#include <humsynth/synth/input_error.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "internal/reference_motion.h"
+#include "internal/replay_binding.h"
+#include "internal/tracking_measure.h"
+
+namespace humsynth::sim {
+namespace {
+
+using internal::ReferenceMotion;
+using internal::ReplayBinding;
+
+template <typename Enum>
+Enum ParseWord(const std::string& name, const std::string& where,
+               const std::vector<std::pair<const char*, Enum>>& words) {
+  std::string accepted;
+  for (const auto& [word, value] : words) {
+    if (name == word) return value;
+    accepted += (accepted.empty() ? "" : " or ") + std::string(word);
+  }
+  throw InputError(where + ": '" + name + "' is not " + accepted);
+}
+
+const char* WarningName(int warning) {
+  static const char* const kNames[mjNWARNING] = {
+      "mjWARN_INERTIA", "mjWARN_CONTACTFULL", "mjWARN_CNSTRFULL", "mjWARN_VGEOMFULL",
+      "mjWARN_BADQPOS", "mjWARN_BADQVEL",     "mjWARN_BADQACC",   "mjWARN_BADCTRL"};
+  return kNames[warning];
+}
+
+// A copy of the bound model with the run's gravity and timestep.
+ModelPtr ModelFor(const mjModel& bound, const ReplayOptions& options) {
+  ModelPtr m(mj_copyModel(nullptr, &bound));
+  if (!m) throw MujocoError("mj_copyModel failed");
+  if (!options.gravity) m->opt.disableflags |= mjDSBL_GRAVITY;
+  if (options.timestep_s > 0) m->opt.timestep = options.timestep_s;
+  return m;
+}
+
+void FinishRun(const ReplayBinding& b, ReplayRun& run) {
+  internal::Summarise(run);
+  run.notes.insert(run.notes.begin(), b.notes.begin(), b.notes.end());
+  for (std::string& message : TakeMujocoWarnings()) {
+    run.divergence.messages.push_back(std::move(message));
+  }
+}
+
+ReplayRun StartRun(const ReplayBinding& b, ReplayMode mode, const ReplayOptions& options) {
+  ReplayRun run;
+  run.mode = mode;
+  run.root = options.root;
+  run.gravity = options.gravity;
+  run.targets = b.targets;
+  run.hinges = b.trajectory.hinges;
+  return run;
+}
+
+std::vector<TorqueSummary> InverseTorques(const ReplayBinding& b, const ReferenceMotion& ref) {
+  internal::TorqueAccumulator torques(b.hinge_dof.size());
+  for (int f = 0; f < ref.frameCount(); ++f) {
+    for (std::size_t h = 0; h < b.hinge_dof.size(); ++h)
+      torques.Add(h, ref.force(f)[b.hinge_dof[h]]);
+    torques.Count();
+  }
+  return torques.Summary();
+}
+
+ReplayRun RunKinematic(const ReplayBinding& b, const ReplayOptions& options) {
+  ReplayRun run = StartRun(b, ReplayMode::kKinematic, options);
+  const synth::Trajectory& t = b.trajectory;
+  const int n = t.frameCount();
+  run.timestep_s = n >= 2 ? (t.time_s.back() - t.time_s.front()) / (n - 1) : 0.0;
+  ModelPtr m = ModelFor(*b.model, options);
+  const ReferenceMotion ref(b, *m, options.root, run.notes);
+  DataPtr d = MakeData(*m);
+  for (int f = 0; f < n; ++f) {
+    std::copy_n(ref.qpos(f), m->nq, d->qpos);
+    mj_kinematics(m.get(), d.get());
+    run.time_s.push_back(t.time_s[f]);
+    internal::MeasureFrame(b, *d, f, options.root, run);
+    ++run.steps;
+    if (options.progress && f % 256 == 0) options.progress(static_cast<double>(f) / n);
+  }
+  run.inverse_torque = InverseTorques(b, ref);
+  FinishRun(b, run);
+  return run;
+}
+
+ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
+  ReplayRun run = StartRun(b, ReplayMode::kDynamic, options);
+  run.feed_forward = options.feed_forward;
+  ModelPtr model = ModelFor(*b.model, options);
+  const mjModel* m = model.get();
+  run.timestep_s = m->opt.timestep;
+  const ReferenceMotion ref(b, *m, options.root, run.notes);
+  run.inverse_torque = InverseTorques(b, ref);
+  if (!b.missing_actuators.empty()) {
+    std::string names;
+    for (const std::string& h : b.missing_actuators) names += (names.empty() ? "" : ", ") + h;
+    throw InputError(b.files.model + ": no actuator for hinges " + names +
+                     " (dynamic replay drives every hinge)");
+  }
+
+  // Per hinge: the servo gain and the velocity gain the joint feels (actuator kv + damping), for
+  // the feed-forward offsets of ReplayOptions::feed_forward.
+  const std::size_t hinges = b.hinge_dof.size();
+  std::vector<double> kp(hinges), kv(hinges);
+  for (std::size_t h = 0; h < hinges; ++h) {
+    const int a = b.hinge_actuator[h];
+    kp[h] = m->actuator_gainprm[a * mjNGAIN];
+    kv[h] = -m->actuator_biasprm[a * mjNBIAS + 2] + m->dof_damping[b.hinge_dof[h]];
+  }
+  const bool velocity = options.feed_forward != FeedForward::kNone;
+  const bool inverse = options.feed_forward == FeedForward::kInverseDynamics;
+
+  DataPtr data = MakeData(*m);
+  DataPtr probe = MakeData(*m);  // the state at a frame time, between two steps
+  mjData* d = data.get();
+  std::vector<mjtNum> qpos_ref(m->nq), qvel_ref(m->nv), force_ref(m->nv);
+  std::vector<mjtNum> qpos_before(m->nq), qvel_between(m->nv);
+  int cursor = 0;
+  const double t0 = ref.time(0);
+  const double t_end = ref.time(ref.frameCount() - 1);
+  const double dt = m->opt.timestep;
+  const long step_count = static_cast<long>(std::ceil((t_end - t0) / dt - 1e-9));
+
+  ref.Sample(t0, cursor, qpos_ref.data(), qvel_ref.data(), force_ref.data());
+  std::copy(qpos_ref.begin(), qpos_ref.end(), d->qpos);
+  std::copy(qvel_ref.begin(), qvel_ref.end(), d->qvel);
+  d->time = t0;
+  internal::TorqueAccumulator actuator(hinges);
+  int frame = 0;
+  double t_before = t0;
+  const int root_q = b.root_qpos, root_v = b.root_dof;
+  for (long step = 0; step <= step_count; ++step) {
+    // Times from the step count, so rounding does not accumulate over a long capture.
+    const double t = std::min(t0 + step * dt, t_end);
+    ref.Sample(t, cursor, qpos_ref.data(), qvel_ref.data(), force_ref.data());
+    // The root follows the reference (fixed: a constant pose at rest).
+    std::copy_n(&qpos_ref[root_q], 7, d->qpos + root_q);
+    std::copy_n(&qvel_ref[root_v], 6, d->qvel + root_v);
+
+    // Frames in (t_before, t]: the state between the two steps, linear in MuJoCo's own sense.
+    while (frame < ref.frameCount() && ref.time(frame) <= t + 1e-12) {
+      const double span = t - t_before;
+      std::copy_n(d->qpos, m->nq, probe->qpos);
+      if (span > 0) {
+        mj_differentiatePos(m, qvel_between.data(), span, qpos_before.data(), d->qpos);
+        std::copy(qpos_before.begin(), qpos_before.end(), probe->qpos);
+        mj_integratePos(m, probe->qpos, qvel_between.data(), ref.time(frame) - t_before);
+      }
+      mj_kinematics(m, probe.get());
+      run.time_s.push_back(ref.time(frame));
+      internal::MeasureFrame(b, *probe, frame, options.root, run);
+      ++frame;
+    }
+    if (step == step_count) break;
+
+    for (std::size_t h = 0; h < hinges; ++h) {
+      const int dof = b.hinge_dof[h];
+      double offset = 0.0;
+      if (velocity) offset += kv[h] * qvel_ref[dof];
+      if (inverse) offset += force_ref[dof];
+      const double ctrl = qpos_ref[b.hinge_qpos[h]] + offset / kp[h];
+      if (!std::isfinite(ctrl)) {
+        // MuJoCo would zero every control without a word; the inputs were checked, so this is ours.
+        throw std::runtime_error("replay: actuator " + b.trajectory.hinges[h] +
+                                 " got a non-finite control at t = " + std::to_string(t) + " s");
+      }
+      d->ctrl[b.hinge_actuator[h]] = ctrl;
+    }
+    if (inverse) {
+      // The root wrench the captured motion needs, so the hinges feel the root's acceleration.
+      for (int i = 0; i < 6; ++i) d->qfrc_applied[root_v + i] = force_ref[root_v + i];
+    }
+    std::copy_n(d->qpos, m->nq, qpos_before.data());
+    t_before = t;
+    mj_step(m, d);
+    ++run.steps;
+    for (std::size_t h = 0; h < hinges; ++h)
+      actuator.Add(h, d->actuator_force[b.hinge_actuator[h]]);
+    actuator.Count();
+    if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQVEL].number > 0 ||
+        d->warning[mjWARN_BADQPOS].number > 0) {
+      // MuJoCo has reset the state: what follows would not be this motion.
+      run.divergence.diverged = true;
+      run.divergence.time_s = t;
+      break;
+    }
+    if (options.progress && step % 4096 == 0) {
+      options.progress(static_cast<double>(step) / static_cast<double>(step_count));
+    }
+  }
+  for (int w = 0; w < mjNWARNING; ++w) {
+    if (d->warning[w].number > 0)
+      run.divergence.warning_counts[WarningName(w)] = d->warning[w].number;
+  }
+  if (run.divergence.diverged) {
+    run.notes.push_back("the simulation diverged at t = " + std::to_string(run.divergence.time_s) +
+                        " s; frames after it are not compared");
+    // Frames never reached count as not compared, so every run has a row per frame.
+    const double nan = std::nan("");
+    for (; frame < ref.frameCount(); ++frame) {
+      run.time_s.push_back(ref.time(frame));
+      run.errors.insert(run.errors.end(), b.targets.size(), {nan, nan, nan});
+    }
+  }
+  run.actuator_torque = actuator.Summary();
+  FinishRun(b, run);
+  return run;
+}
+
+}  // namespace
+
+std::string RootModeName(RootMode root) { return root == RootMode::kFixed ? "fixed" : "driven"; }
+std::string ReplayModeName(ReplayMode mode) {
+  return mode == ReplayMode::kKinematic ? "kinematic" : "dynamic";
+}
+std::string FeedForwardName(FeedForward f) {
+  switch (f) {
+    case FeedForward::kNone:
+      return "none";
+    case FeedForward::kVelocity:
+      return "velocity";
+    case FeedForward::kInverseDynamics:
+      return "inverse";
+  }
+  return "none";
+}
+RootMode ParseRootMode(const std::string& name, const std::string& where) {
+  return ParseWord<RootMode>(name, where,
+                             {{"fixed", RootMode::kFixed}, {"driven", RootMode::kDriven}});
+}
+ReplayMode ParseReplayMode(const std::string& name, const std::string& where) {
+  return ParseWord<ReplayMode>(
+      name, where, {{"kinematic", ReplayMode::kKinematic}, {"dynamic", ReplayMode::kDynamic}});
+}
+FeedForward ParseFeedForward(const std::string& name, const std::string& where) {
+  return ParseWord<FeedForward>(name, where,
+                                {{"none", FeedForward::kNone},
+                                 {"velocity", FeedForward::kVelocity},
+                                 {"inverse", FeedForward::kInverseDynamics}});
+}
+
+void ReplayOptions::Validate() const {
+  // 0 keeps the model's step; a step over 0.1 s cannot follow human motion at all.
+  if (!(timestep_s == 0.0 || (timestep_s >= 1e-6 && timestep_s <= 0.1))) {
+    throw InputError("--timestep must be 1e-6..0.1 s (or 0 for the model's), got " +
+                     std::to_string(timestep_s));
+  }
+}
+
+const std::map<std::string, std::vector<std::string>>& TrackingChains() {
+  static const std::map<std::string, std::vector<std::string>> chains = {
+      {"head", {"head", "head_end"}},
+      {"arm_l", {"upper_arm_l", "forearm_l", "hand_l", "hand_l_end"}},
+      {"arm_r", {"upper_arm_r", "forearm_r", "hand_r", "hand_r_end"}},
+      {"leg_l", {"thigh_l", "shank_l", "foot_l", "foot_l_end"}},
+      {"leg_r", {"thigh_r", "shank_r", "foot_r", "foot_r_end"}}};
+  return chains;
+}
+
+Replayer::Replayer(const mjModel& model, synth::Trajectory trajectory,
+                   synth::SegmentFrames segments, ReplayFileNames files)
+    : binding_(std::make_unique<ReplayBinding>()) {
+  InstallMujocoHandlers();
+  ReplayBinding& b = *binding_;
+  b.model.reset(mj_copyModel(nullptr, &model));
+  if (!b.model) throw MujocoError("mj_copyModel failed");
+  b.trajectory = std::move(trajectory);
+  b.segments = std::move(segments);
+  b.files = std::move(files);
+  internal::Bind(b);
+}
+
+Replayer::~Replayer() = default;
+Replayer::Replayer(Replayer&&) noexcept = default;
+Replayer& Replayer::operator=(Replayer&&) noexcept = default;
+
+const std::vector<TrackingTarget>& Replayer::targets() const { return binding_->targets; }
+const std::vector<std::string>& Replayer::notes() const { return binding_->notes; }
+const mjModel& Replayer::model() const { return *binding_->model; }
+
+ReplayRun Replayer::Run(ReplayMode mode, const ReplayOptions& options) const {
+  options.Validate();
+  TakeMujocoWarnings();  // only this run's warnings go in its report
+  return mode == ReplayMode::kKinematic ? RunKinematic(*binding_, options)
+                                        : RunDynamic(*binding_, options);
+}
+
+}  // namespace humsynth::sim

@@ -1,0 +1,128 @@
+#include <humsynth/sim/replay.h>
+#include <humsynth/synth/atomic_file.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace humsynth::sim {
+namespace {
+
+using nlohmann::ordered_json;
+
+// 17 significant digits, as every humsynth file: enough to read back the same double.
+void AppendCell(std::string& row, double value) {
+  row += ',';
+  if (std::isnan(value)) return;
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  row += buffer;
+}
+
+ordered_json SummaryJson(const TrackingSummary& s) {
+  return {{"pos_rms_m", s.pos_rms_m},
+          {"pos_p95_m", s.pos_p95_m},
+          {"pos_max_m", s.pos_max_m},
+          {"rot_rms_rad", s.rot_rms_rad},
+          {"rot_max_rad", s.rot_max_rad},
+          {"dq_rms", s.dq_rms},
+          {"frames", s.frames}};
+}
+
+// In the order the targets and chains are listed, not alphabetical.
+ordered_json SummariesJson(const std::map<std::string, TrackingSummary>& summaries,
+                           const std::vector<std::string>& order) {
+  ordered_json out = ordered_json::object();
+  for (const std::string& name : order) {
+    if (auto it = summaries.find(name); it != summaries.end()) out[name] = SummaryJson(it->second);
+  }
+  return out;
+}
+
+ordered_json TorquesJson(const std::vector<std::string>& hinges,
+                         const std::vector<TorqueSummary>& torques) {
+  ordered_json out = ordered_json::object();
+  for (std::size_t h = 0; h < torques.size() && h < hinges.size(); ++h) {
+    out[hinges[h]] = {{"peak_nm", torques[h].peak_nm}, {"rms_nm", torques[h].rms_nm}};
+  }
+  return out;
+}
+
+ordered_json RunJson(const ReplayRun& run) {
+  std::vector<std::string> segments, ends, chains;
+  for (const TrackingTarget& t : run.targets) (t.end ? ends : segments).push_back(t.name);
+  for (const char* chain : {"head", "arm_l", "arm_r", "leg_l", "leg_r"}) chains.push_back(chain);
+  ordered_json j;
+  j["root"] = RootModeName(run.root);
+  j["gravity"] = run.gravity;
+  j["timestep"] = run.timestep_s;
+  if (run.mode == ReplayMode::kDynamic) j["feed_forward"] = FeedForwardName(run.feed_forward);
+  j["frames"] = run.time_s.size();
+  j["steps"] = run.steps;
+  j["segments"] = SummariesJson(run.segments, segments);
+  j["ends"] = SummariesJson(run.ends, ends);
+  j["chains"] = SummariesJson(run.chains, chains);
+  ordered_json torques;
+  if (run.mode == ReplayMode::kDynamic) {
+    torques["actuator"] = TorquesJson(run.hinges, run.actuator_torque);
+  }
+  torques["inverse"] = TorquesJson(run.hinges, run.inverse_torque);
+  j["torques"] = torques;
+  ordered_json divergence;
+  divergence["diverged"] = run.divergence.diverged;
+  divergence["time"] =
+      run.divergence.diverged ? ordered_json(run.divergence.time_s) : ordered_json();
+  divergence["warnings"] = run.divergence.warning_counts;
+  divergence["messages"] = run.divergence.messages;
+  j["divergence"] = divergence;
+  j["notes"] = run.notes;
+  return j;
+}
+
+}  // namespace
+
+std::string TrackingCsv(const std::vector<ReplayRun>& runs) {
+  if (runs.empty()) return "mode,frame,time\n";
+  std::string out = "mode,frame,time";
+  const std::vector<TrackingTarget>& targets = runs.front().targets;
+  for (const TrackingTarget& t : targets) {
+    for (const char* c : {"_pos_m", "_rot_rad", "_dq"}) out += "," + t.name + c;
+  }
+  out += '\n';
+  for (const ReplayRun& run : runs) {
+    if (run.targets.size() != targets.size()) {
+      throw std::invalid_argument("TrackingCsv: runs compare different sites");
+    }
+    const std::size_t n = targets.size();
+    for (std::size_t f = 0; f < run.time_s.size(); ++f) {
+      out += ReplayModeName(run.mode) + "," + std::to_string(f);
+      AppendCell(out, run.time_s[f]);
+      for (std::size_t k = 0; k < n; ++k) {
+        const synth::DisplacementError& e = run.errors[f * n + k];
+        AppendCell(out, e.position_m);
+        AppendCell(out, e.rotation_rad);
+        AppendCell(out, e.dq);
+      }
+      out += '\n';
+    }
+  }
+  return out;
+}
+
+std::string TrackingJson(const std::vector<ReplayRun>& runs) {
+  ordered_json j;
+  j["format"] = "humsynth.tracking/1";
+  j["mujoco"] = MujocoVersionString();
+  for (const ReplayRun& run : runs) j[ReplayModeName(run.mode)] = RunJson(run);
+  return j.dump(2) + "\n";
+}
+
+void WriteTrackingFiles(const std::string& dir, const std::vector<ReplayRun>& runs) {
+  const std::filesystem::path folder(dir);
+  synth::WriteFileAtomically((folder / "tracking.csv").string(), TrackingCsv(runs));
+  synth::WriteFileAtomically((folder / "tracking.json").string(), TrackingJson(runs));
+}
+
+}  // namespace humsynth::sim

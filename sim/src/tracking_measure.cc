@@ -1,0 +1,101 @@
+#include "internal/tracking_measure.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace humsynth::sim::internal {
+namespace {
+
+// Accumulates one summary's samples.
+struct Pool {
+  std::vector<double> position;
+  synth::ErrorStatistics rotation, dq;
+
+  void Add(const synth::DisplacementError& e) {
+    position.push_back(e.position_m);
+    rotation.Add(e.rotation_rad);
+    dq.Add(e.dq);
+  }
+
+  TrackingSummary Summary() {
+    TrackingSummary s;
+    s.frames = static_cast<int>(position.size());
+    if (position.empty()) return s;
+    double sum_squares = 0.0;
+    for (double p : position) sum_squares += p * p;
+    s.pos_rms_m = std::sqrt(sum_squares / position.size());
+    // Nearest rank: the smallest value with at least 95 % of the samples at or below it.
+    const std::size_t rank = static_cast<std::size_t>(std::ceil(0.95 * position.size())) - 1;
+    std::nth_element(position.begin(), position.begin() + rank, position.end());
+    s.pos_p95_m = position[rank];
+    s.pos_max_m = *std::max_element(position.begin(), position.end());
+    s.rot_rms_rad = rotation.rms();
+    s.rot_max_rad = rotation.max();
+    s.dq_rms = dq.rms();
+    return s;
+  }
+};
+
+}  // namespace
+
+void MeasureFrame(const ReplayBinding& b, const mjData& data, int frame, RootMode root,
+                  ReplayRun& run) {
+  const mjModel& m = *b.model;
+  const double nan = std::nan("");
+  const bool pelvis_known = b.pelvis_track && b.pelvis_track->tracked[frame];
+  synth::DualQuaterniond sim_from_world, capture_from_world;
+  if (root == RootMode::kFixed && pelvis_known) {
+    sim_from_world = SitePose(m, data, b.pelvis_site).conjugate();
+    capture_from_world = b.pelvis_track->pose[frame].conjugate();
+  }
+  for (std::size_t k = 0; k < b.targets.size(); ++k) {
+    const synth::SegmentTrack& track = *b.target_track[k];
+    if (!track.tracked[frame] || (root == RootMode::kFixed && !pelvis_known)) {
+      run.errors.push_back({nan, nan, nan});
+      continue;
+    }
+    synth::DualQuaterniond captured = track.pose[frame];
+    if (b.targets[k].end) captured = captured * b.targets[k].offset;
+    const synth::DualQuaterniond simulated = SitePose(m, data, b.target_site[k]);
+    run.errors.push_back(
+        synth::CompareDisplacements(sim_from_world * simulated, capture_from_world * captured));
+  }
+}
+
+void Summarise(ReplayRun& run) {
+  const std::size_t n = run.targets.size();
+  std::vector<Pool> pools(n);
+  for (std::size_t i = 0; i < run.errors.size(); ++i) {
+    if (!std::isnan(run.errors[i].position_m)) pools[i % n].Add(run.errors[i]);
+  }
+  for (const auto& [chain, members] : TrackingChains()) {
+    Pool pool;
+    bool any = false;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (std::find(members.begin(), members.end(), run.targets[k].name) == members.end()) continue;
+      any = true;
+      pool.position.insert(pool.position.end(), pools[k].position.begin(), pools[k].position.end());
+      for (std::size_t i = k; i < run.errors.size(); i += n) {
+        const synth::DisplacementError& e = run.errors[i];
+        if (std::isnan(e.position_m)) continue;
+        pool.rotation.Add(e.rotation_rad);
+        pool.dq.Add(e.dq);
+      }
+    }
+    if (any) run.chains[chain] = pool.Summary();
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    (run.targets[k].end ? run.ends : run.segments)[run.targets[k].name] = pools[k].Summary();
+  }
+}
+
+std::vector<TorqueSummary> TorqueAccumulator::Summary() const {
+  std::vector<TorqueSummary> out(peak_.size());
+  for (std::size_t h = 0; h < out.size(); ++h) {
+    out[h].peak_nm = peak_[h];
+    out[h].rms_nm = samples_ > 0 ? std::sqrt(sum_squares_[h] / samples_) : 0.0;
+  }
+  return out;
+}
+
+}  // namespace humsynth::sim::internal
