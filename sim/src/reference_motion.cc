@@ -109,14 +109,21 @@ ReferenceMotion::ReferenceMotion(const ReplayBinding& b, const mjModel& m, RootM
     }
   }
 
+  // M·q̈ + c by recursive Newton-Euler alone: what mj_inverse computes before it subtracts the
+  // passive and constraint forces, at a third of its cost (no mass-matrix factorisation, no
+  // constraint pass). mj_rne leaves out the armature, which mj_crb adds to M's diagonal.
   force_.resize(static_cast<std::size_t>(n) * nv_);
   DataPtr d = MakeData(m);
   for (int f = 0; f < n; ++f) {
     std::copy_n(&qpos_[f * nq_], nq_, d->qpos);
     std::copy_n(&qvel_[f * nv_], nv_, d->qvel);
     std::copy_n(&qacc[f * nv_], nv_, d->qacc);
-    mj_inverse(&m, d.get());
-    for (int i = 0; i < nv_; ++i) force_[f * nv_ + i] = d->qfrc_inverse[i] + d->qfrc_passive[i];
+    mj_kinematics(&m, d.get());
+    mj_comPos(&m, d.get());
+    mj_comVel(&m, d.get());
+    mjtNum* out = &force_[f * nv_];
+    mj_rne(&m, d.get(), 1, out);
+    for (int i = 0; i < nv_; ++i) out[i] += m.dof_armature[i] * d->qacc[i];
   }
 }
 

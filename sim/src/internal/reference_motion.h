@@ -25,8 +25,9 @@ class ReferenceMotion {
   double time(int frame) const { return time_[frame]; }
   const mjtNum* qpos(int frame) const { return &qpos_[frame * nq_]; }
   const mjtNum* qvel(int frame) const { return &qvel_[frame * nv_]; }
-  /// Rigid-body generalized force M·q̈ + c (mj_inverse with the model's own passive forces, joint
-  /// damping among them, added back): what actuators and the root must supply.
+  /// Rigid-body generalized force M·q̈ + c (armature included; no passive or constraint forces):
+  /// what actuators and the root must supply for the captured motion, equal to mj_inverse's
+  /// qfrc_inverse + qfrc_passive away from joint limits.
   const mjtNum* force(int frame) const { return &force_[frame * nv_]; }
 
   /// The state at time t (clamped to the capture): qpos linear between frames (slerp for the
