@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 
 namespace humsynth::app {
 namespace {
@@ -97,6 +98,13 @@ void RunReplay(const ReplayCommandOptions& options, std::ostream& out, std::ostr
   }
   sim::WriteTrackingFiles(options.dir, runs);
   out << "wrote " << options.dir << "/{tracking.csv,tracking.json}\n";
+  for (const sim::ReplayRun& run : runs) {
+    if (run.divergence.diverged) {
+      // The report is written; the status still tells a script the replay did not hold.
+      throw std::runtime_error("the " + sim::ReplayModeName(run.mode) +
+                               " replay diverged (see tracking.json's divergence)");
+    }
+  }
 }
 
 }  // namespace humsynth::app

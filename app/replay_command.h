@@ -18,7 +18,8 @@ struct ReplayCommandOptions {
 
 /// `humsynth replay DIR`: replays DIR's trajectory on DIR's avatar in MuJoCo, writes
 /// DIR/tracking.csv and DIR/tracking.json, prints a per-chain table to `out` and notes, MuJoCo's
-/// warnings and any divergence to `log`. Throws InputError for bad options or files.
+/// warnings and any divergence to `log`. Throws InputError for bad options or files, and
+/// std::runtime_error after writing the files when a replay diverged.
 void RunReplay(const ReplayCommandOptions& options, std::ostream& out, std::ostream& log);
 
 }  // namespace humsynth::app

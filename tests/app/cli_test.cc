@@ -183,4 +183,18 @@ TEST(Cli, BadInputExitsWithTwoAndNamesTheFile) {
   EXPECT_THAT(out_of_range.output, HasSubstr("--frame 20"));
 }
 
+TEST(Cli, ReplayWithoutItsFilesOrWithBadOptionsExitsWithTwo) {
+  const std::string dir = TempDir("replay_bad");
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  const CommandResult missing = RunHumsynth("replay " + dir);
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_THAT(missing.output, HasSubstr(dir + "/avatar.xml"));
+  const CommandResult root = RunHumsynth("replay " + dir + " --root floating");
+  EXPECT_EQ(root.status, 2);
+  EXPECT_THAT(root.output, HasSubstr("--root"));
+  const CommandResult step = RunHumsynth("replay " + dir + " --timestep -0.001");
+  EXPECT_EQ(step.status, 2);
+  EXPECT_THAT(step.output, HasSubstr("--timestep"));
+}
+
 }  // namespace
