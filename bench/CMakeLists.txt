@@ -15,6 +15,8 @@ humsynth_add_benchmark(c3d_bench SOURCES c3d_bench.cc LIBS humsynth::synth)
 humsynth_add_benchmark(synthesis_bench SOURCES synthesis_bench.cc
                        LIBS humsynth::synth Ceres::ceres)
 
+humsynth_add_benchmark(replay_bench SOURCES replay_bench.cc LIBS humsynth::sim)
+
 # The paper's study (Fig. 6, Fig. 7 and its claims) on generated and real captures: a plain program.
 add_executable(paper_study paper_study.cc)
 target_link_libraries(paper_study PRIVATE humsynth::synth)

@@ -40,6 +40,7 @@ humsynth_add_test(sim_test
     sim/avatar_mujoco_test.cc
     sim/chain_kinematics_test.cc
     sim/mujoco_model_test.cc
+    sim/replay_test.cc
   LIBS humsynth::sim humsynth_test_support nlohmann_json::nlohmann_json)
 
 humsynth_add_test(app_test

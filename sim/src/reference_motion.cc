@@ -32,7 +32,7 @@ void LerpRoot(const mjtNum* a, const mjtNum* b, double alpha, mjtNum* out) {
 }  // namespace
 
 ReferenceMotion::ReferenceMotion(const ReplayBinding& b, const mjModel& m, RootMode root,
-                                 std::vector<std::string>& notes)
+                                 mjData& scratch, std::vector<std::string>& notes)
     : nq_(m.nq), nv_(m.nv), root_qpos_(b.root_qpos), time_(b.trajectory.time_s) {
   const synth::Trajectory& t = b.trajectory;
   const int n = t.frameCount();
@@ -113,16 +113,16 @@ ReferenceMotion::ReferenceMotion(const ReplayBinding& b, const mjModel& m, RootM
   // passive and constraint forces, at a third of its cost (no mass-matrix factorisation, no
   // constraint pass). mj_rne leaves out the armature, which mj_crb adds to M's diagonal.
   force_.resize(static_cast<std::size_t>(n) * nv_);
-  DataPtr d = MakeData(m);
+  mjData* d = &scratch;
   for (int f = 0; f < n; ++f) {
     std::copy_n(&qpos_[f * nq_], nq_, d->qpos);
     std::copy_n(&qvel_[f * nv_], nv_, d->qvel);
     std::copy_n(&qacc[f * nv_], nv_, d->qacc);
-    mj_kinematics(&m, d.get());
-    mj_comPos(&m, d.get());
-    mj_comVel(&m, d.get());
+    mj_kinematics(&m, d);
+    mj_comPos(&m, d);
+    mj_comVel(&m, d);
     mjtNum* out = &force_[f * nv_];
-    mj_rne(&m, d.get(), 1, out);
+    mj_rne(&m, d, 1, out);
     for (int i = 0; i < nv_; ++i) out[i] += m.dof_armature[i] * d->qacc[i];
   }
 }

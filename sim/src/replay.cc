@@ -75,8 +75,8 @@ ReplayRun RunKinematic(const ReplayBinding& b, const ReplayOptions& options) {
   const int n = t.frameCount();
   run.timestep_s = n >= 2 ? (t.time_s.back() - t.time_s.front()) / (n - 1) : 0.0;
   ModelPtr m = ModelFor(*b.model, options);
-  const ReferenceMotion ref(b, *m, options.root, run.notes);
   DataPtr d = MakeData(*m);
+  const ReferenceMotion ref(b, *m, options.root, *d, run.notes);
   for (int f = 0; f < n; ++f) {
     std::copy_n(ref.qpos(f), m->nq, d->qpos);
     mj_kinematics(m.get(), d.get());
@@ -96,7 +96,9 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
   ModelPtr model = ModelFor(*b.model, options);
   const mjModel* m = model.get();
   run.timestep_s = m->opt.timestep;
-  const ReferenceMotion ref(b, *m, options.root, run.notes);
+  DataPtr data = MakeData(*m);
+  DataPtr probe = MakeData(*m);  // the state at a frame time, between two steps
+  const ReferenceMotion ref(b, *m, options.root, *probe, run.notes);
   run.inverse_torque = InverseTorques(b, ref);
   if (!b.missing_actuators.empty()) {
     std::string names;
@@ -117,8 +119,6 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
   const bool velocity = options.feed_forward != FeedForward::kNone;
   const bool inverse = options.feed_forward == FeedForward::kInverseDynamics;
 
-  DataPtr data = MakeData(*m);
-  DataPtr probe = MakeData(*m);  // the state at a frame time, between two steps
   mjData* d = data.get();
   std::vector<mjtNum> qpos_ref(m->nq), qvel_ref(m->nv), force_ref(m->nv);
   std::vector<mjtNum> qpos_before(m->nq), qvel_between(m->nv);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
 
 namespace humsynth::sim::internal {
 namespace {
@@ -65,25 +67,23 @@ void MeasureFrame(const ReplayBinding& b, const mjData& data, int frame, RootMod
 void Summarise(ReplayRun& run) {
   const std::size_t n = run.targets.size();
   std::vector<Pool> pools(n);
-  for (std::size_t i = 0; i < run.errors.size(); ++i) {
-    if (!std::isnan(run.errors[i].position_m)) pools[i % n].Add(run.errors[i]);
-  }
+  // Each target feeds its own pool and at most one chain's.
+  std::map<std::string, Pool> chains;
+  std::vector<Pool*> chain_of(n, nullptr);
   for (const auto& [chain, members] : TrackingChains()) {
-    Pool pool;
-    bool any = false;
     for (std::size_t k = 0; k < n; ++k) {
-      if (std::find(members.begin(), members.end(), run.targets[k].name) == members.end()) continue;
-      any = true;
-      pool.position.insert(pool.position.end(), pools[k].position.begin(), pools[k].position.end());
-      for (std::size_t i = k; i < run.errors.size(); i += n) {
-        const synth::DisplacementError& e = run.errors[i];
-        if (std::isnan(e.position_m)) continue;
-        pool.rotation.Add(e.rotation_rad);
-        pool.dq.Add(e.dq);
+      if (std::find(members.begin(), members.end(), run.targets[k].name) != members.end()) {
+        chain_of[k] = &chains[chain];
       }
     }
-    if (any) run.chains[chain] = pool.Summary();
   }
+  for (std::size_t i = 0; i < run.errors.size(); ++i) {
+    const synth::DisplacementError& e = run.errors[i];
+    if (std::isnan(e.position_m)) continue;
+    pools[i % n].Add(e);
+    if (Pool* chain = chain_of[i % n]) chain->Add(e);
+  }
+  for (auto& [chain, pool] : chains) run.chains[chain] = pool.Summary();
   for (std::size_t k = 0; k < n; ++k) {
     (run.targets[k].end ? run.ends : run.segments)[run.targets[k].name] = pools[k].Summary();
   }

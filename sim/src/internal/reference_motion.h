@@ -18,8 +18,9 @@ class ReferenceMotion {
   /// `model` carries the replay's options (gravity, timestep). Driven: the pelvis body follows
   /// the trajectory's root, bridged across frames where it is unknown (said in `notes`); fixed:
   /// it stays at the model's qpos0. Throws InputError when driven and the root is never known.
+  /// `scratch` is any mjData of `model`, overwritten.
   ReferenceMotion(const ReplayBinding& binding, const mjModel& model, RootMode root,
-                  std::vector<std::string>& notes);
+                  mjData& scratch, std::vector<std::string>& notes);
 
   int frameCount() const { return static_cast<int>(time_.size()); }
   double time(int frame) const { return time_[frame]; }

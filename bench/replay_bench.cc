@@ -1,0 +1,122 @@
+// Replay speed: steps per second of a dynamic replay (interpolation, feed-forward, root driving,
+// error measurement, and the inverse dynamics computed up front) beside bare mj_step on the same
+// model in the same process, and the real-time factor at a 1 ms step. Generated walks of 2 s and
+// 20 s at 120 Hz on the avatar of their true skeleton: no contacts (the avatar alone has no
+// floor). The whole replay is timed, setup included, so the short one shows the fixed cost.
+
+#include <benchmark/benchmark.h>
+#include <humsynth/mjcf_export/avatar_mjcf.h>
+#include <humsynth/sim/replay.h>
+#include <humsynth/synth/performer.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "ratio_reporter.h"
+
+namespace {
+
+using namespace humsynth;
+
+constexpr double kStep = 0.001;
+
+struct Setup {
+  synth::Performer performer;
+  sim::ModelPtr model;
+  std::unique_ptr<sim::Replayer> replayer;
+  long steps = 0;  // mj_step calls of one dynamic replay
+};
+
+const Setup& GetSetup(int frames) {
+  static std::map<int, std::unique_ptr<Setup>> cache;
+  std::unique_ptr<Setup>& setup = cache[frames];
+  if (!setup) {
+    setup = std::make_unique<Setup>();
+    Setup* s = setup.get();
+    synth::PerformerOptions options;
+    options.motion = synth::PerformerMotion::kWalk;
+    options.frames = frames;
+    s->performer = synth::GeneratePerformer(options);
+    s->model = sim::LoadModelFromString(mjcf::AvatarToMjcf(s->performer.truth), "avatar.xml");
+    s->model->opt.timestep = kStep;
+    s->replayer = std::make_unique<sim::Replayer>(*s->model, s->performer.truth_trajectory,
+                                                  s->performer.true_segments);
+    sim::ReplayOptions replay;
+    replay.timestep_s = kStep;
+    s->steps = s->replayer->Run(sim::ReplayMode::kDynamic, replay).steps;
+  }
+  return *setup;
+}
+
+void SetCounters(benchmark::State& state, long steps) {
+  const double total = static_cast<double>(state.iterations()) * static_cast<double>(steps);
+  state.counters["steps/s"] = benchmark::Counter(total, benchmark::Counter::kIsRate);
+  // Simulated seconds per wall-clock second.
+  state.counters["realtime"] = benchmark::Counter(total * kStep, benchmark::Counter::kIsRate);
+}
+
+// The same number of mj_step calls on the same model, holding the reference pose: the floor.
+void BM_BareMjStep(benchmark::State& state) {
+  const Setup& s = GetSetup(static_cast<int>(state.range(0)));
+  sim::DataPtr data = sim::MakeData(*s.model);
+  for (auto _ : state) {
+    mj_resetData(s.model.get(), data.get());
+    for (int a = 0; a < s.model->nu; ++a) data->ctrl[a] = 0.0;
+    for (long i = 0; i < s.steps; ++i) mj_step(s.model.get(), data.get());
+    benchmark::DoNotOptimize(data->qpos[0]);
+  }
+  SetCounters(state, s.steps);
+}
+BENCHMARK(BM_BareMjStep)->Arg(240)->Arg(2400)->Unit(benchmark::kMillisecond);
+
+void BM_ReplayDynamic(benchmark::State& state) {
+  const Setup& s = GetSetup(static_cast<int>(state.range(0)));
+  sim::ReplayOptions options;
+  options.timestep_s = kStep;
+  options.feed_forward = static_cast<sim::FeedForward>(state.range(1));
+  for (auto _ : state) {
+    sim::ReplayRun run = s.replayer->Run(sim::ReplayMode::kDynamic, options);
+    benchmark::DoNotOptimize(run.errors.data());
+  }
+  SetCounters(state, s.steps);
+}
+BENCHMARK(BM_ReplayDynamic)
+    ->ArgsProduct({{240, 2400},
+                   {static_cast<int>(sim::FeedForward::kNone),
+                    static_cast<int>(sim::FeedForward::kInverseDynamics)}})
+    ->Unit(benchmark::kMillisecond);
+
+void BM_ReplayKinematic(benchmark::State& state) {
+  const int frames = static_cast<int>(state.range(0));
+  const Setup& s = GetSetup(frames);
+  for (auto _ : state) {
+    sim::ReplayRun run = s.replayer->Run(sim::ReplayMode::kKinematic, sim::ReplayOptions{});
+    benchmark::DoNotOptimize(run.errors.data());
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * frames,
+                                                  benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ReplayKinematic)->Arg(2400)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  humsynth::bench::RatioReporter reporter;
+  for (const char* frames : {"240", "2400"}) {
+    const std::string bare = std::string("BM_BareMjStep/") + frames;
+    const std::string seconds = std::string(frames) == "240" ? "2 s" : "20 s";
+    reporter.AddRatio("dynamic replay " + seconds + ", inverse ff / bare mj_step",
+                      std::string("BM_ReplayDynamic/") + frames + "/2", bare);
+    reporter.AddRatio("dynamic replay " + seconds + ", no ff / bare mj_step",
+                      std::string("BM_ReplayDynamic/") + frames + "/0", bare);
+  }
+  reporter.AddRatio("kinematic replay 20 s / bare mj_step 20 s", "BM_ReplayKinematic/2400",
+                    "BM_BareMjStep/2400");
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,263 @@
+// Replay of generated performers on avatars exported from their true skeletons: real MuJoCo,
+// short captures, deterministic.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <humsynth/mjcf_export/avatar_mjcf.h>
+#include <humsynth/sim/replay.h>
+#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/performer.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "mujoco_fixture.h"
+#include "support/test_support.h"
+
+namespace humsynth::sim {
+namespace {
+
+using humsynth::testing::ThrowsInputErrorWith;
+using ::testing::HasSubstr;
+
+using Replay = MujocoTest;
+
+synth::Performer MakePerformer(synth::PerformerMotion motion, int frames) {
+  synth::PerformerOptions options;
+  options.motion = motion;
+  options.frames = frames;
+  options.seed = 3;
+  return synth::GeneratePerformer(options);
+}
+
+ModelPtr Avatar(const synth::Skeleton& skeleton) {
+  return LoadModelFromString(mjcf::AvatarToMjcf(skeleton), "avatar.xml");
+}
+
+const TrackingSummary& Summary(const ReplayRun& run, const std::string& name) {
+  if (auto it = run.segments.find(name); it != run.segments.end()) return it->second;
+  return run.ends.at(name);
+}
+
+TEST_F(Replay, BindsEverySegmentAndChainEnd) {
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 5);
+  const ModelPtr model = Avatar(p.truth);
+  const Replayer replayer(*model, p.truth_trajectory, p.true_segments);
+  ASSERT_EQ(replayer.targets().size(), 15u + 5u);
+  EXPECT_TRUE(replayer.notes().empty()) << replayer.notes().front();
+  EXPECT_EQ(replayer.targets()[15].name, "head_end");
+  EXPECT_TRUE(replayer.targets()[15].end);
+}
+
+// The exporter writes 17 significant digits and MuJoCo composes the tree in double precision, so
+// a true skeleton with true angles reproduces the true segment frames to rounding (~1e-15 m at a
+// few metres). 1e-6 m and 1e-6 rad (issue 5) leave room for the quaternion round trips.
+TEST_F(Replay, KinematicReplayOfTheTruthReproducesTheCapture) {
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kRom, 40);
+  const ModelPtr model = Avatar(p.truth);
+  const Replayer replayer(*model, p.truth_trajectory, p.true_segments);
+  for (RootMode root : {RootMode::kDriven, RootMode::kFixed}) {
+    ReplayOptions options;
+    options.root = root;
+    const ReplayRun run = replayer.Run(ReplayMode::kKinematic, options);
+    ASSERT_EQ(run.time_s.size(), 40u);
+    for (const TrackingTarget& target : run.targets) {
+      const TrackingSummary& s = Summary(run, target.name);
+      EXPECT_EQ(s.frames, 40) << target.name;
+      EXPECT_LT(s.pos_max_m, 1e-6) << RootModeName(root) << " " << target.name;
+      EXPECT_LT(s.rot_max_rad, 1e-6) << RootModeName(root) << " " << target.name;
+    }
+    EXPECT_LT(run.chains.at("arm_l").pos_max_m, 1e-6);
+  }
+}
+
+TEST_F(Replay, KinematicErrorSeesAWrongAngle) {
+  // The test above can fail: 0.05 rad at the left knee moves the foot by centimetres.
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 10);
+  synth::Trajectory wrong = p.truth_trajectory;
+  const std::size_t knee =
+      std::find(wrong.hinges.begin(), wrong.hinges.end(), "knee_l_1") - wrong.hinges.begin();
+  ASSERT_LT(knee, wrong.hinges.size());
+  for (int f = 0; f < wrong.frameCount(); ++f) wrong.angles[f * wrong.hinges.size() + knee] += 0.05;
+  const ModelPtr model = Avatar(p.truth);
+  const ReplayRun run =
+      Replayer(*model, wrong, p.true_segments).Run(ReplayMode::kKinematic, ReplayOptions{});
+  EXPECT_GT(run.ends.at("foot_l_end").pos_rms_m, 0.01);
+  EXPECT_NEAR(run.segments.at("shank_l").rot_rms_rad, 0.05, 1e-9);
+  EXPECT_LT(run.ends.at("foot_r_end").pos_max_m, 1e-6);
+}
+
+// Issue 5: dynamic replay of a walk with gravity and the root driven stays within 10 mm rms of the
+// kinematic replay at every chain end, and never diverges. Two seconds (a stride) at the model's
+// step.
+TEST_F(Replay, DynamicWalkFollowsWithinTenMillimetresOfKinematic) {
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 240);
+  const ModelPtr model = Avatar(p.truth);
+  const Replayer replayer(*model, p.truth_trajectory, p.true_segments);
+  ReplayOptions options;
+  options.root = RootMode::kDriven;
+  options.gravity = true;
+  const ReplayRun kinematic = replayer.Run(ReplayMode::kKinematic, options);
+  const ReplayRun dynamic = replayer.Run(ReplayMode::kDynamic, options);
+  EXPECT_FALSE(dynamic.divergence.diverged);
+  EXPECT_TRUE(dynamic.divergence.warning_counts.empty());
+  EXPECT_TRUE(dynamic.divergence.messages.empty());
+  EXPECT_GT(dynamic.steps, 900);  // 239 frame intervals at 120 Hz, 2 ms steps
+  ASSERT_EQ(dynamic.ends.size(), 5u);
+  for (const auto& [end, summary] : dynamic.ends) {
+    EXPECT_EQ(summary.frames, 240) << end;
+    EXPECT_LT(summary.pos_rms_m - kinematic.ends.at(end).pos_rms_m, 0.010) << end;
+  }
+  // Torques are reported for every hinge, and the legs carry the most under gravity.
+  ASSERT_EQ(dynamic.actuator_torque.size(), p.truth_trajectory.hinges.size());
+  for (const TorqueSummary& t : dynamic.inverse_torque) EXPECT_TRUE(std::isfinite(t.peak_nm));
+}
+
+TEST_F(Replay, WithoutFeedForwardGravityPullsTheArmsDown) {
+  // The feed-forward is what keeps the error small: without it the servos sag under gravity.
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 60);
+  const ModelPtr model = Avatar(p.truth);
+  const Replayer replayer(*model, p.truth_trajectory, p.true_segments);
+  ReplayOptions with, without;
+  without.feed_forward = FeedForward::kNone;
+  const ReplayRun a = replayer.Run(ReplayMode::kDynamic, with);
+  const ReplayRun b = replayer.Run(ReplayMode::kDynamic, without);
+  EXPECT_LT(a.ends.at("hand_l_end").pos_rms_m, b.ends.at("hand_l_end").pos_rms_m);
+}
+
+TEST_F(Replay, NanAngleIsAnErrorNamingFrameAndColumn) {
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 8);
+  synth::Trajectory t = p.truth_trajectory;
+  t.angles[5 * t.hinges.size() + 2] = std::nan("");
+  const ModelPtr model = Avatar(p.truth);
+  EXPECT_TRUE(ThrowsInputErrorWith(
+      [&] {
+        Replayer(*model, t, p.true_segments, {"a.xml", "traj.csv", "seg.csv"});
+      },
+      {"traj.csv", "frame 5", "column 11", t.hinges[2]}));
+}
+
+TEST_F(Replay, MismatchedNamesAreAnError) {
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 4);
+  synth::Trajectory t = p.truth_trajectory;
+  t.hinges[0] = "neck_one";
+  const ModelPtr model = Avatar(p.truth);
+  EXPECT_TRUE(ThrowsInputErrorWith(
+      [&] { Replayer(*model, t, p.true_segments); },
+      {"trajectory.csv and avatar.xml do not match", "no hinge of that name in the model: neck_one",
+       "no trajectory column: neck_1"}));
+  synth::SegmentFrames short_segments = p.true_segments;
+  short_segments.frame_count = 3;
+  EXPECT_TRUE(ThrowsInputErrorWith([&] { Replayer(*model, p.truth_trajectory, short_segments); },
+                                   {"4 frames", "3"}));
+}
+
+TEST_F(Replay, UntrackedFramesAreLeftOutOfTheStatistics) {
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kArms, 20);
+  synth::SegmentFrames segments = p.true_segments;
+  for (synth::SegmentTrack& track : segments.segments) {
+    if (track.name == "hand_r") {
+      for (int f = 5; f < 12; ++f) track.tracked[f] = 0;
+    }
+    if (track.name == "pelvis") track.tracked[3] = 0;
+  }
+  synth::Trajectory t = p.truth_trajectory;
+  const double nan = std::nan("");
+  t.root[3] = synth::DualQuaterniond(Eigen::Quaterniond(nan, nan, nan, nan),
+                                     Eigen::Quaterniond(nan, nan, nan, nan));
+  const ModelPtr model = Avatar(p.truth);
+  const Replayer replayer(*model, t, segments);
+  const ReplayRun driven = replayer.Run(ReplayMode::kKinematic, ReplayOptions{});
+  EXPECT_EQ(driven.segments.at("hand_r").frames, 13);
+  EXPECT_EQ(driven.ends.at("hand_r_end").frames, 13);
+  EXPECT_EQ(driven.segments.at("pelvis").frames, 19);
+  EXPECT_EQ(driven.segments.at("hand_l").frames, 20);
+  EXPECT_THAT(driven.notes.back(), HasSubstr("root unknown in 1 frames"));
+  // The bridged root is a smooth motion's interpolation: close, not exact.
+  EXPECT_LT(driven.segments.at("head").pos_max_m, 1e-3);
+  ReplayOptions fixed;
+  fixed.root = RootMode::kFixed;
+  const ReplayRun held = replayer.Run(ReplayMode::kKinematic, fixed);
+  EXPECT_EQ(held.segments.at("hand_l").frames, 19);  // no pelvis, no pelvis frame to compare in
+  EXPECT_EQ(held.segments.at("hand_r").frames, 12);
+  std::size_t nans = 0;
+  for (const synth::DisplacementError& e : held.errors) nans += std::isnan(e.position_m);
+  EXPECT_EQ(nans, 20u + 7u * 2);  // frame 3 whole, hand_r and its end in 5..11
+}
+
+TEST_F(Replay, TrackingJsonHasTheDesignedKeys) {
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 12);
+  const ModelPtr model = Avatar(p.truth);
+  const Replayer replayer(*model, p.truth_trajectory, p.true_segments);
+  ReplayOptions options;
+  options.timestep_s = 0.002;
+  const std::vector<ReplayRun> runs = {replayer.Run(ReplayMode::kKinematic, options),
+                                       replayer.Run(ReplayMode::kDynamic, options)};
+  const nlohmann::json j = nlohmann::json::parse(TrackingJson(runs));
+  EXPECT_EQ(j["format"], "humsynth.tracking/1");
+  for (const char* mode : {"kinematic", "dynamic"}) {
+    SCOPED_TRACE(mode);
+    const nlohmann::json& run = j.at(mode);
+    EXPECT_EQ(run.at("root"), "driven");
+    EXPECT_EQ(run.at("gravity"), true);
+    EXPECT_TRUE(run.at("timestep").is_number());
+    for (const char* group : {"segments", "ends", "chains"}) {
+      ASSERT_TRUE(run.at(group).is_object()) << group;
+      EXPECT_FALSE(run.at(group).empty()) << group;
+      for (const auto& [name, summary] : run.at(group).items()) {
+        for (const char* key :
+             {"pos_rms_m", "pos_p95_m", "pos_max_m", "rot_rms_rad", "rot_max_rad", "dq_rms"}) {
+          EXPECT_TRUE(summary.at(key).is_number()) << group << "." << name << "." << key;
+        }
+      }
+    }
+    EXPECT_EQ(run.at("chains").size(), 5u);
+    EXPECT_TRUE(run.at("torques").at("inverse").contains("knee_l_1"));
+    EXPECT_EQ(run.at("divergence").at("diverged"), false);
+  }
+  EXPECT_EQ(j["dynamic"]["timestep"], 0.002);
+  EXPECT_TRUE(j["dynamic"]["torques"].at("actuator").at("hip_r_2").at("peak_nm").is_number());
+  // tracking.csv: a header and one row per frame of each run.
+  const std::string csv = TrackingCsv(runs);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 12);
+  EXPECT_THAT(csv, HasSubstr("mode,frame,time,pelvis_pos_m,pelvis_rot_rad,pelvis_dq,"));
+  EXPECT_THAT(csv, HasSubstr("\ndynamic,11,"));
+}
+
+TEST(ReplayDivergence, IsReportedNotHidden) {
+  // Servos 10^4 times stiffer than the exporter's, at a 20 ms step: explicit Euler in the position
+  // gain blows up within a few steps, MuJoCo flags a bad qacc/qvel and resets the state.
+  InstallMujocoHandlers();
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 60);
+  ModelPtr model = Avatar(p.truth);
+  for (int a = 0; a < model->nu; ++a) {
+    model->actuator_gainprm[a * mjNGAIN] *= 1e4;
+    model->actuator_biasprm[a * mjNBIAS + 1] *= 1e4;
+  }
+  const Replayer replayer(*model, p.truth_trajectory, p.true_segments);
+  ReplayOptions options;
+  options.timestep_s = 0.02;
+  options.feed_forward = FeedForward::kNone;
+  const ReplayRun run = replayer.Run(ReplayMode::kDynamic, options);
+  EXPECT_TRUE(run.divergence.diverged);
+  EXPECT_LT(run.divergence.time_s, 0.5);
+  EXPECT_FALSE(run.divergence.warning_counts.empty());
+  EXPECT_FALSE(run.divergence.messages.empty());  // MuJoCo's own words, kept
+  EXPECT_THAT(run.notes.back(), HasSubstr("diverged"));
+  EXPECT_EQ(run.time_s.size(), 60u);  // every frame has a row; those after it are not compared
+  EXPECT_LT(run.ends.at("foot_l_end").frames, 60);
+  const nlohmann::json j = nlohmann::json::parse(TrackingJson({run}));
+  EXPECT_EQ(j["dynamic"]["divergence"]["diverged"], true);
+  TakeMujocoWarnings();
+}
+
+TEST_F(Replay, BadOptionsAreInputErrors) {
+  ReplayOptions options;
+  options.timestep_s = -1;
+  EXPECT_THROW(options.Validate(), InputError);
+  EXPECT_THROW(ParseRootMode("floating", "--root"), InputError);
+  EXPECT_EQ(ParseFeedForward("velocity", "x"), FeedForward::kVelocity);
+}
+
+}  // namespace
+}  // namespace humsynth::sim
