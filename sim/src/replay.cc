@@ -181,8 +181,11 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
     t_before = t;
     mj_step(m, d);
     ++run.steps;
-    for (std::size_t h = 0; h < hinges; ++h)
-      actuator.Add(h, d->actuator_force[b.hinge_actuator[h]]);
+    // The servo's torque on the joint: its P term and feed-forward through the actuator, its D
+    // term through the joint damping the avatar uses for it (qfrc_passive, from this step).
+    for (std::size_t h = 0; h < hinges; ++h) {
+      actuator.Add(h, d->actuator_force[b.hinge_actuator[h]] + d->qfrc_passive[b.hinge_dof[h]]);
+    }
     actuator.Count();
     if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQVEL].number > 0 ||
         d->warning[mjWARN_BADQPOS].number > 0) {

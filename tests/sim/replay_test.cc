@@ -107,14 +107,59 @@ TEST_F(Replay, DynamicWalkFollowsWithinTenMillimetresOfKinematic) {
   for (const auto& [end, summary] : dynamic.ends) {
     EXPECT_EQ(summary.frames, 240) << end;
     EXPECT_LT(summary.pos_rms_m - kinematic.ends.at(end).pos_rms_m, 0.010) << end;
+    EXPECT_GT(summary.pos_rms_m, 1e-6) << end;  // the physics ran: control loses something
   }
-  // Torques are reported for every hinge, and the legs carry the most under gravity.
+  // With the inverse-dynamics feed-forward the servos deliver what the captured motion needs plus
+  // small corrections (kp·e for sub-millimetre e): within a factor of two of it, never the tens of
+  // times more that fighting the avatar's own joint damping would show.
   ASSERT_EQ(dynamic.actuator_torque.size(), p.truth_trajectory.hinges.size());
-  for (const TorqueSummary& t : dynamic.inverse_torque) EXPECT_TRUE(std::isfinite(t.peak_nm));
+  for (std::size_t h = 0; h < dynamic.hinges.size(); ++h) {
+    const double servo = dynamic.actuator_torque[h].rms_nm;
+    const double needed = dynamic.inverse_torque[h].rms_nm;
+    if (needed < 1.0) continue;  // hinges that barely work: ratios mean little
+    EXPECT_LT(servo, 2.0 * needed) << dynamic.hinges[h];
+    EXPECT_GT(servo, 0.5 * needed) << dynamic.hinges[h];
+  }
 }
 
-TEST_F(Replay, WithoutFeedForwardGravityPullsTheArmsDown) {
-  // The feed-forward is what keeps the error small: without it the servos sag under gravity.
+TEST_F(Replay, InverseTorquesOfAStillPoseAreGravity) {
+  // Every frame the same pose: q̇ = q̈ = 0, so inverse dynamics leaves only gravity, which
+  // MuJoCo's own qfrc_bias gives for that pose (to rounding of a few N·m sums).
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kRom, 30);
+  synth::Trajectory still = p.truth_trajectory;
+  const std::size_t n = still.hinges.size();
+  for (int f = 0; f < still.frameCount(); ++f) {
+    std::copy_n(&p.truth_trajectory.angles[10 * n], n, &still.angles[f * n]);
+  }
+  const ModelPtr model = Avatar(p.truth);
+  const Replayer replayer(*model, still, p.true_segments);
+  ReplayOptions fixed;
+  fixed.root = RootMode::kFixed;
+  const ReplayRun run = replayer.Run(ReplayMode::kKinematic, fixed);
+  DataPtr data = MakeData(*model);
+  for (std::size_t h = 0; h < n; ++h) {
+    data->qpos[model->jnt_qposadr[RequireId(*model, mjOBJ_JOINT, still.hinges[h])]] =
+        still.angles[h];
+  }
+  mj_forward(model.get(), data.get());
+  double largest = 0.0;
+  for (std::size_t h = 0; h < n; ++h) {
+    const int dof = model->jnt_dofadr[RequireId(*model, mjOBJ_JOINT, still.hinges[h])];
+    const double gravity = std::abs(data->qfrc_bias[dof]);
+    largest = std::max(largest, gravity);
+    EXPECT_NEAR(run.inverse_torque[h].peak_nm, gravity, 1e-9) << still.hinges[h];
+    EXPECT_NEAR(run.inverse_torque[h].rms_nm, gravity, 1e-9) << still.hinges[h];
+  }
+  EXPECT_GT(largest, 5.0);  // the hips hold a leg: the check is not of zeros
+  fixed.gravity = false;
+  for (const TorqueSummary& t : replayer.Run(ReplayMode::kKinematic, fixed).inverse_torque) {
+    EXPECT_NEAR(t.peak_nm, 0.0, 1e-9);
+  }
+}
+
+TEST_F(Replay, WithoutFeedForwardTheServosLagBehind) {
+  // The feed-forward is what keeps the error small: without it the damped servos trail the motion
+  // and sag under gravity.
   const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 60);
   const ModelPtr model = Avatar(p.truth);
   const Replayer replayer(*model, p.truth_trajectory, p.true_segments);

@@ -115,8 +115,10 @@ struct ReplayRun {
   std::vector<synth::DisplacementError> errors;
   std::map<std::string, TrackingSummary> segments, ends, chains;
   std::vector<std::string> hinges;  ///< the trajectory's hinges, order of the torque vectors
-  std::vector<TorqueSummary> actuator_torque;  ///< dynamic only: actuator forces, every step
-  std::vector<TorqueSummary> inverse_torque;   ///< mj_inverse of the captured motion, every frame
+  /// dynamic only, every step: the servo's torque on the joint, the actuator force plus the
+  /// joint's passive force (the avatar's joint damping is the servo's D term).
+  std::vector<TorqueSummary> actuator_torque;
+  std::vector<TorqueSummary> inverse_torque;  ///< mj_inverse of the captured motion, every frame
   DivergenceReport divergence;
   int steps = 0;                   ///< mj_step calls (dynamic) or poses set (kinematic)
   std::vector<std::string> notes;  ///< plain words: sites left out, root gaps bridged, …
