@@ -59,8 +59,11 @@ void MeasureFrame(const ReplayBinding& b, const mjData& data, int frame, RootMod
     synth::DualQuaterniond captured = track.pose[frame];
     if (b.targets[k].end) captured = captured * b.targets[k].offset;
     const synth::DualQuaterniond simulated = SitePose(m, data, b.target_site[k]);
+    // Driven compares in the world: no frame change, and two products fewer per site.
     run.errors.push_back(
-        synth::CompareDisplacements(sim_from_world * simulated, capture_from_world * captured));
+        root == RootMode::kFixed
+            ? synth::CompareDisplacements(sim_from_world * simulated, capture_from_world * captured)
+            : synth::CompareDisplacements(simulated, captured));
   }
 }
 
