@@ -50,8 +50,9 @@ TEST_F(Replay, BindsEverySegmentAndChainEnd) {
 }
 
 // The exporter writes 17 significant digits and MuJoCo composes the tree in double precision, so
-// a true skeleton with true angles reproduces the true segment frames to rounding (~1e-15 m at a
-// few metres). 1e-6 m and 1e-6 rad (issue 5) leave room for the quaternion round trips.
+// a true skeleton with true angles reproduces the true segment frames to rounding (3e-15 m and
+// 1e-15 rad seen). 1e-6 m and 1e-6 rad (issue 5) are far above that and far below any real fault
+// (KinematicErrorSeesAWrongAngle).
 TEST_F(Replay, KinematicReplayOfTheTruthReproducesTheCapture) {
   const synth::Performer p = MakePerformer(synth::PerformerMotion::kRom, 40);
   const ModelPtr model = Avatar(p.truth);
@@ -88,8 +89,9 @@ TEST_F(Replay, KinematicErrorSeesAWrongAngle) {
 }
 
 // Issue 5: dynamic replay of a walk with gravity and the root driven stays within 10 mm rms of the
-// kinematic replay at every chain end, and never diverges. Two seconds (a stride) at the model's
-// step.
+// kinematic replay at every chain end, and never diverges. Two seconds (about two strides) at the
+// avatar's 2 ms step. With the default inverse-dynamics feed-forward the ends stay within 0.5 mm
+// rms; with velocity feed-forward alone they trail by 10.5-11.5 mm and this test fails.
 TEST_F(Replay, DynamicWalkFollowsWithinTenMillimetresOfKinematic) {
   const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 240);
   const ModelPtr model = Avatar(p.truth);
