@@ -183,6 +183,28 @@ TEST(Cli, BadInputExitsWithTwoAndNamesTheFile) {
   EXPECT_THAT(out_of_range.output, HasSubstr("--frame 20"));
 }
 
+TEST(Cli, ReplayAfterSynthWritesTheTrackingReport) {
+  const std::string dir = TempDir("replay");
+  ASSERT_EQ(RunHumsynth("generate --motion walk --frames 60 --noise 0.5 -o " + dir + "/in").status,
+            0);
+  ASSERT_EQ(RunHumsynth("synth " + dir + "/in/capture.c3d -o " + dir + "/out").status, 0);
+  const CommandResult run = RunHumsynth("replay " + dir + "/out --root driven --gravity on");
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("kinematic replay (root driven, gravity on"));
+  EXPECT_THAT(run.output, HasSubstr("dynamic replay (root driven, gravity on, step 0.002 s)"));
+  EXPECT_THAT(run.output, HasSubstr("foot_l_end"));
+  // Not a terminal here, so no progress line.
+  EXPECT_THAT(run.output, ::testing::Not(HasSubstr("\r")));
+  const std::string json = dir + "/out/tracking.json";
+  EXPECT_EQ(std::system(("grep -q '\"format\": \"humsynth.tracking/1\"' " + json).c_str()), 0);
+  EXPECT_EQ(std::system(("grep -q '\"kinematic\": {' " + json).c_str()), 0);
+  EXPECT_EQ(std::system(("grep -q '\"dynamic\": {' " + json).c_str()), 0);
+  EXPECT_EQ(std::system(("test $(wc -l < " + dir + "/out/tracking.csv) -eq 121").c_str()), 0);
+  const CommandResult fixed = RunHumsynth("replay " + dir + "/out --root fixed --mode kinematic");
+  ASSERT_EQ(fixed.status, 0) << fixed.output;
+  EXPECT_NE(std::system(("grep -q '\"dynamic\"' " + json).c_str()), 0);  // only the run asked
+}
+
 TEST(Cli, ReplayWithoutItsFilesOrWithBadOptionsExitsWithTwo) {
   const std::string dir = TempDir("replay_bad");
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
