@@ -20,10 +20,12 @@ humsynth_add_test(synth_test
     synth/marker_set_test.cc
     synth/performer_test.cc
     synth/segment_fit_test.cc
+    synth/segments_csv_test.cc
     synth/shared_segment_frames_test.cc
     synth/skeleton_synthesis_test.cc
     synth/skeleton_test.cc
     synth/topology_comparison_test.cc
+    synth/trajectory_reader_test.cc
     synth/trc_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)
 
@@ -38,7 +40,8 @@ humsynth_add_test(sim_test
     sim/avatar_mujoco_test.cc
     sim/chain_kinematics_test.cc
     sim/mujoco_model_test.cc
-  LIBS humsynth::sim humsynth_test_support)
+    sim/replay_test.cc
+  LIBS humsynth::sim humsynth_test_support nlohmann_json::nlohmann_json)
 
 humsynth_add_test(app_test
   SOURCES app/cli_test.cc
