@@ -32,6 +32,9 @@ add_subdirectory(mjcf_export)
 add_subdirectory(sim)
 add_subdirectory(app)
 
+# What `cmake --install` puts under the prefix: the libraries, headers, program and CMake package.
+include(HumsynthPackage)
+
 if(HUMSYNTH_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -1,4 +1,7 @@
-# Helpers shared by every humsynth target: warnings on our own code only, and one way to add a test.
+# Helpers shared by every humsynth target: warnings on our own code only, one way to add a library
+# (built, aliased and installed alike) and one way to add a test.
+
+include(GNUInstallDirs)
 
 # Warnings go on our targets, never globally, so third-party headers stay quiet.
 function(humsynth_set_warnings target)
@@ -8,19 +11,32 @@ function(humsynth_set_warnings target)
   endif()
 endfunction()
 
-# humsynth_add_library(<module> SOURCES ... PUBLIC_LIBS ... PRIVATE_LIBS ...)
+# humsynth_add_library(<module> [INTERNAL] SOURCES ... PUBLIC_LIBS ... PRIVATE_LIBS ...)
 # Creates humsynth_<module> with the alias humsynth::<module>; public headers live in
-# <module>/include/humsynth/<module>/.
+# <module>/include/humsynth/<module>/. Unless INTERNAL, the library and every header under that
+# include folder go into the installed package (cmake/HumsynthPackage.cmake), exported as
+# humsynth::<module> — the same name inside this build and in a project that calls
+# find_package(humsynth), so code and CMake move between the two unchanged.
 function(humsynth_add_library module)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "INTERNAL" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
   set(target humsynth_${module})
   add_library(${target} ${ARG_SOURCES})
   add_library(humsynth::${module} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${module})
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:include>)
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # The public headers use C++17 (string_view, optional), so a consumer needs it too.
+  target_compile_features(${target} PUBLIC cxx_std_17)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
   humsynth_set_warnings(${target})
+  if(NOT ARG_INTERNAL)
+    install(TARGETS ${target} EXPORT humsynthTargets
+      ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
 endfunction()
 
 # humsynth_add_test(<name> SOURCES ... LIBS ...)

@@ -43,3 +43,6 @@ humsynth_add_test(app_test
 target_compile_definitions(app_test PRIVATE
   HUMSYNTH_BINARY="$<TARGET_FILE:humsynth>" HUMSYNTH_VERSION="${PROJECT_VERSION}")
 add_dependencies(app_test humsynth)
+
+# The installed package: a consumer project built against cmake --install's output.
+add_subdirectory(package)

@@ -1,0 +1,20 @@
+# The installed package, tested as another project would use it (issue 6, item 5): ctest installs
+# this build into a prefix under the build folder and builds consumer/ against it. It runs under
+# the sanitizer preset too, with the same flags, because the archives it links are instrumented;
+# about 15 s of which most is compiling one file.
+string(REPLACE ";" "|" prefix_path "${CMAKE_PREFIX_PATH}")  # a list would split the argument
+add_test(NAME package_consumer
+  COMMAND "${CMAKE_COMMAND}"
+    "-DHUMSYNTH_BUILD_DIR=${PROJECT_BINARY_DIR}"
+    "-DHUMSYNTH_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "-DHUMSYNTH_VERSION=${PROJECT_VERSION}"
+    "-DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer"
+    "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test"
+    "-DCONFIG=$<CONFIG>"
+    "-DGENERATOR=${CMAKE_GENERATOR}"
+    "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+    "-DPREFIX_PATH=${prefix_path}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/build_consumer.cmake")
+set_tests_properties(package_consumer PROPERTIES TIMEOUT 300 LABELS package)
