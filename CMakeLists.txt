@@ -26,10 +26,12 @@ find_package(mujoco 2.2 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 
-# One library target per module; the only allowed dependencies are synth <- mjcf_export <- sim <- app.
+# One library target per module; the only allowed dependencies are synth <- mjcf_export <- sim <- app
+# and report <- app (report draws plots and pages and needs none of the others).
 add_subdirectory(synth)
 add_subdirectory(mjcf_export)
 add_subdirectory(sim)
+add_subdirectory(report)
 add_subdirectory(app)
 
 # What `cmake --install` puts under the prefix: the libraries, headers, program and CMake package.

@@ -4,3 +4,5 @@ add_executable(humsynth main.cc generate_command.cc inspect_command.cc self_chec
 target_link_libraries(humsynth PRIVATE humsynth::sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(humsynth PRIVATE HUMSYNTH_VERSION="${PROJECT_VERSION}")
 humsynth_set_warnings(humsynth)
+# report.html's plots and page (report/ needs none of the other libraries).
+target_link_libraries(humsynth PRIVATE humsynth::report)

@@ -46,3 +46,15 @@ add_dependencies(app_test humsynth)
 
 # The installed package: a consumer project built against cmake --install's output.
 add_subdirectory(package)
+
+# report draws SVG and HTML; the tests read them back with a real XML parser.
+humsynth_add_test(report_test
+  SOURCES
+    report/bar_chart_test.cc
+    report/base64_test.cc
+    report/html_page_test.cc
+    report/line_plot_test.cc
+    report/nice_ticks_test.cc
+    report/xml_escape_test.cc
+  LIBS humsynth::report tinyxml2::tinyxml2 GTest::gtest)
+target_include_directories(report_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
