@@ -1,7 +1,7 @@
 # The installed package, tested as another project would use it (issue 6, item 5): ctest installs
 # this build into a prefix under the build folder and builds consumer/ against it. It runs under
 # the sanitizer preset too, with the same flags, because the archives it links are instrumented;
-# about 15 s of which most is compiling one file.
+# measured here (2 shared cores): 6–19 s in release, 28 s under asan, mostly compiling main.cc.
 string(REPLACE ";" "|" prefix_path "${CMAKE_PREFIX_PATH}")  # a list would split the argument
 add_test(NAME package_consumer
   COMMAND "${CMAKE_COMMAND}"
