@@ -65,3 +65,18 @@ add_test(NAME Mujoco3.AvatarAndSceneLoadAndAgreeWithMujoco2
     "${HUMSYNTH_MUJOCO3_DIR}/node_modules" "${CMAKE_CURRENT_BINARY_DIR}/mujoco3_models")
 set_tests_properties(Mujoco3.AvatarAndSceneLoadAndAgreeWithMujoco2 PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# The installed package: a consumer project built against cmake --install's output.
+add_subdirectory(package)
+
+# report draws SVG and HTML; the tests read them back with a real XML parser.
+humsynth_add_test(report_test
+  SOURCES
+    report/bar_chart_test.cc
+    report/base64_test.cc
+    report/html_page_test.cc
+    report/line_plot_test.cc
+    report/nice_ticks_test.cc
+    report/xml_escape_test.cc
+  LIBS humsynth::report tinyxml2::tinyxml2 GTest::gtest)
+target_include_directories(report_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
