@@ -155,7 +155,7 @@ std::array<Eigen::Vector3d, 2> EstimateUniversalAxes(const std::vector<DualQuate
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(spread);
     candidates.push_back({g1, principal.eigenvectors().col(2)});
   }
-  std::array<Eigen::Vector3d, 2> axes;
+  std::array<Eigen::Vector3d, 2> axes = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()};
   double best = std::numeric_limits<double>::infinity();
   for (std::array<Eigen::Vector3d, 2>& c : candidates) {
     c[0].normalize();

@@ -142,6 +142,10 @@ TEST(Cli, SynthRefusesABadMassBeforeSynthesizing) {
 }
 
 TEST(Cli, SynthSaysWhatTheDataCannotTellAndComparesTopologies) {
+#if defined(__SANITIZE_ADDRESS__)
+  // --compare-topologies solves every joint four times: minutes at -O0; the release run checks it.
+  GTEST_SKIP() << "runs in the release build only (too slow under -O0 sanitizers)";
+#endif
   const std::string dir = TempDir("topologies");
   ASSERT_EQ(RunHumsynth("generate --motion rom --frames 120 -o " + dir + "/in").status, 0);
   const CommandResult run =

@@ -152,6 +152,7 @@ TEST(JointUncertainty, RevoluteGaugeStaysFiniteOnNoisyData) {
 }
 
 TEST(JointUncertainty, NoisyCentreSigmaMatchesTheActualError) {
+  HUMSYNTH_SKIP_UNDER_SANITIZERS();
   // 1 mm marker noise, 4 seeds, all 13 moving joints (S and T centres, R axis lines across the
   // axis). If the reported covariance were exact, the error e is Gaussian with principal σ's
   // σ1 ≥ σ2 ≥ σ3 and σ1 reported, so E|e|²/σ1² = 1 + (σ2² + σ3²)/σ1² lies in [1, 3]: the rms of

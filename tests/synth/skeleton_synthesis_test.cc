@@ -68,6 +68,7 @@ WorstErrors Worst(const Skeleton& found, const Skeleton& truth) {
 }
 
 TEST(SynthesizeSkeleton, NoisyRangeOfMotionMeetsTheIssuesBounds) {
+  HUMSYNTH_SKIP_UNDER_SANITIZERS();
   // 1 mm marker noise, 1,200 frames of rom, compared in the world at the reference
   // configuration. What limits it is that one configuration: every pose is measured from the
   // reference frame, whose own noise on a 4-marker cluster is ~1 mm / (4 cm·√4) ≈ 0.7° about a
@@ -95,6 +96,7 @@ TEST(SynthesizeSkeleton, NoisyRangeOfMotionMeetsTheIssuesBounds) {
 }
 
 TEST(SynthesizeSkeleton, BeatsTheClosedFormEstimatesOnNoisyDataWithSoftTissueArtefact) {
+  HUMSYNTH_SKIP_UNDER_SANITIZERS();
   // The issue: better than the closed-form centre-of-rotation / axis-of-rotation estimates it
   // starts from (EstimateJoint, item 2), on noisy data with soft-tissue artefact: 1 mm noise and
   // markers sliding 5 mm per radian of their segment's proximal joint. Both in the world at the

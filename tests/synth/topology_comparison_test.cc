@@ -12,6 +12,7 @@ namespace humsynth::synth {
 namespace {
 
 TEST(CompareTopologies, TrueTypeFitsExactlyFewerDofCannotMoreDofNeedNot) {
+  HUMSYNTH_SKIP_UNDER_SANITIZERS();
   PerformerOptions options;
   options.motion = PerformerMotion::kRom;
   options.frames = 300;
