@@ -1,7 +1,7 @@
 # The installed package, tested as another project would use it (issue 6, item 5): ctest installs
-# this build into a prefix under the build folder and builds consumer/ against it. It runs under
-# the sanitizer preset too, with the same flags, because the archives it links are instrumented;
-# measured here (2 shared cores): 6–19 s in release, 28 s under asan, mostly compiling main.cc.
+# this build into a prefix under the build folder and builds consumer/ against it with this
+# build's compiler and flags (so sanitized archives would get a sanitized consumer). It takes
+# 7-25 s in release here, mostly configuring and compiling main.cc.
 string(REPLACE ";" "|" prefix_path "${CMAKE_PREFIX_PATH}")  # a list would split the argument
 add_test(NAME package_consumer
   COMMAND "${CMAKE_COMMAND}"
@@ -18,3 +18,9 @@ add_test(NAME package_consumer
     "-DPREFIX_PATH=${prefix_path}"
     -P "${CMAKE_CURRENT_SOURCE_DIR}/build_consumer.cmake")
 set_tests_properties(package_consumer PROPERTIES TIMEOUT 300 LABELS package)
+# Under the sanitizer preset the package is the same and the consumer would only re-run code that
+# the sanitized unit tests already cover, for 30-70 s of CI's longest step: it is listed there as
+# "Not Run (Disabled)" instead.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  set_tests_properties(package_consumer PROPERTIES DISABLED TRUE)
+endif()
