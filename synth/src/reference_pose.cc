@@ -1,5 +1,7 @@
 #include "internal/reference_pose.h"
 
+#include <humsynth/synth/joint_estimate.h>
+
 #include <Eigen/Cholesky>
 #include <cmath>
 
@@ -114,6 +116,29 @@ void MoveAngleZero(const std::vector<double>& theta_star, Joint& joint, std::vec
     return;
   }
   if (static_cast<int>(theta_star.size()) != dof || dof == 0) return;
+  if (joint.type == JointType::kSpherical) {
+    // Turning each axis by the hinges before it would leave an S triad non-orthogonal (g1·g3 ≠ 0
+    // once θ2* ≠ 0), which DESIGN.md forbids and which brings gimbal lock near. Instead the whole
+    // triad turns by J(θ*)'s rotation r and every sample's angles are decomposed afresh on it:
+    // J'(θ')·J(θ*) = J(θ) needs J' to make the turn R(θ)·r⁻¹ about the same centre, which an S
+    // joint always can (EstimateAngles is exact for S).
+    const DualQuaterniond star = joint.displacement(theta_star.data());
+    offset = star * offset;
+    const Joint before = joint;
+    const Eigen::Quaterniond r = star.rotation();
+    for (Eigen::Vector3d& g : joint.axes) g = (r * g).normalized();
+    for (std::size_t i = 0; i + 3 <= angles.size(); i += 3) {
+      const Eigen::Quaterniond turn = before.displacement(&angles[i]).rotation() * r.conjugate();
+      double fresh[3];
+      EstimateAngles(joint, turn, fresh);
+      for (int k = 0; k < 3; ++k) {
+        // Continuity: stay within π of the sample before (no 2π jumps).
+        if (i >= 3) fresh[k] += 2 * M_PI * std::round((angles[i - 3 + k] - fresh[k]) / (2 * M_PI));
+        angles[i + k] = fresh[k];
+      }
+    }
+    return;
+  }
   offset = joint.displacement(theta_star.data()) * offset;
   Eigen::Quaterniond turn = Eigen::Quaterniond::Identity();
   for (int k = 0; k < dof; ++k) {
