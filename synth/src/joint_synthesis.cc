@@ -409,6 +409,21 @@ JointErrors MeasureJointErrors(const Joint& joint, const std::vector<double>& an
   return {{dq.rms(), dq.max()}, {position.rms(), position.max()}, {rotation.rms(), rotation.max()}};
 }
 
+std::vector<HingeRange> ObservedRanges(const Joint& joint, const std::vector<double>& angles) {
+  const int dof = joint.dof();
+  const std::vector<std::string> hinges = joint.hingeNames();
+  std::vector<HingeRange> ranges;
+  for (int k = 0; k < dof; ++k) {
+    HingeRange range{hinges[k], 0.0, 0.0};
+    for (std::size_t i = k; i < angles.size(); i += dof) {
+      range.min = std::min(range.min, angles[i]);
+      range.max = std::max(range.max, angles[i]);
+    }
+    ranges.push_back(range);
+  }
+  return ranges;
+}
+
 JointSolution SolveJoint(const std::string& name, JointType type, const JointMotion& motion,
                          const JointEstimate& initial, const JointSynthesisOptions& options) {
   options.Validate();
@@ -452,14 +467,14 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       across[0] = initial.joint.axes[0].unitOrthogonal();
       across[1] = initial.joint.axes[0].cross(across[0]);
     }
+    Joint local = initial.joint;  // the starting model, about the local origin
+    local.center -= o;
     std::vector<SampleBlock> samples;
     samples.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
       DualQuaterniond x = to_local * motion.relative[i] * from_local;
       // J(θ + 2π) = −J(θ): match the data's sign to the starting model so that each frame's
       // angles stay on the branch they start on.
-      Joint local = initial.joint;
-      local.center -= o;
       const DualQuaterniond start_model = local.displacement(&out.angles[i * dof]);
       if (start_model.vector8().dot(x.vector8()) < 0) x = -x;
       double* theta = &out.angles[i * dof];
@@ -641,14 +656,7 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
 
   out.errors = MeasureJointErrors(out.joint, out.angles, motion.relative, motion.child_origin,
                                   out.child_offset);
-  for (int k = 0; k < dof; ++k) {
-    HingeRange range{out.joint.hingeNames()[k], 0.0, 0.0};
-    for (std::size_t i = 0; i < n; ++i) {
-      range.min = std::min(range.min, out.angles[i * dof + k]);
-      range.max = std::max(range.max, out.angles[i * dof + k]);
-    }
-    out.ranges.push_back(range);
-  }
+  out.ranges = ObservedRanges(out.joint, out.angles);
   out.report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return out;
 }

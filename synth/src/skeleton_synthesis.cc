@@ -46,18 +46,6 @@ int Interpolate(std::vector<double>& series, std::size_t stride, std::size_t off
   return filled;
 }
 
-// The observed range of each hinge, from the reference configuration (0) out.
-void RecomputeRanges(JointSolution& solution) {
-  const int dof = solution.joint.dof();
-  for (int k = 0; k < dof && k < static_cast<int>(solution.ranges.size()); ++k) {
-    solution.ranges[k].min = solution.ranges[k].max = 0.0;
-    for (std::size_t i = k; i < solution.angles.size(); i += dof) {
-      solution.ranges[k].min = std::min(solution.ranges[k].min, solution.angles[i]);
-      solution.ranges[k].max = std::max(solution.ranges[k].max, solution.angles[i]);
-    }
-  }
-}
-
 // Indices of the samples the structure is fitted to.
 std::vector<std::size_t> SelectSamples(const JointMotion& motion, const SynthesisOptions& options) {
   const std::size_t n = motion.relative.size();
@@ -168,7 +156,7 @@ JointSolution FitJoint(const std::string& name, JointType type, const JointMotio
   }
   out.errors = MeasureJointErrors(out.joint, out.angles, motion.relative, motion.child_origin,
                                   out.child_offset);
-  RecomputeRanges(out);
+  out.ranges = ObservedRanges(out.joint, out.angles);
   double seconds = 0.0;
   for (const JointSolution& s : solutions) seconds += s.report.seconds;
   out.report.seconds = seconds;
@@ -313,7 +301,7 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
       JointSolution& solution = out.solutions[j];
       internal::MoveAngleZero(theta_star[j], solution.joint, solution.angles,
                               solution.child_offset);
-      RecomputeRanges(solution);
+      solution.ranges = ObservedRanges(solution.joint, solution.angles);
     }
   }
   for (std::size_t j = 0; j < out.solutions.size(); ++j) {

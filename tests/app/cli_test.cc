@@ -30,6 +30,14 @@ CommandResult RunHumsynth(const std::string& args) {
   return run;
 }
 
+// Bad input or usage: exit status 2 and a message that says `says`.
+void ExpectBadInput(const std::string& args, const std::string& says) {
+  SCOPED_TRACE("humsynth " + args);
+  const CommandResult run = RunHumsynth(args);
+  EXPECT_EQ(run.status, 2);
+  EXPECT_THAT(run.output, HasSubstr(says));
+}
+
 TEST(Cli, VersionPrintsTheProjectVersion) {
   const CommandResult run = RunHumsynth("--version");
   EXPECT_EQ(run.status, 0);
@@ -47,9 +55,7 @@ TEST(Cli, SelfCheckPassesAndShowsTheJoints) {
 }
 
 TEST(Cli, UnknownCommandIsAUsageError) {
-  const CommandResult run = RunHumsynth("frobnicate");
-  EXPECT_EQ(run.status, 2);
-  EXPECT_THAT(run.output, HasSubstr("frobnicate"));
+  ExpectBadInput("frobnicate", "frobnicate");
 }
 
 TEST(Cli, HelpListsTheCommands) {
@@ -125,19 +131,15 @@ TEST(Cli, SynthWritesTheDesignedFiles) {
   EXPECT_EQ(std::system(("grep -q '<body name=\"foot_r\"' " + dir + "/out/avatar.xml").c_str()), 0);
   // trajectory.csv: a header and one row per capture frame.
   EXPECT_EQ(std::system(("test $(wc -l < " + dir + "/out/trajectory.csv) -eq 241").c_str()), 0);
-  const CommandResult bad = RunHumsynth("synth " + dir + "/in/capture.trc --topology " + dir +
-                                        "/absent.json -o " + dir + "/out2");
-  EXPECT_EQ(bad.status, 2);
-  EXPECT_THAT(bad.output, HasSubstr("absent.json"));
+  ExpectBadInput(
+      "synth " + dir + "/in/capture.trc --topology " + dir + "/absent.json -o " + dir + "/out2",
+      "absent.json");
 }
 
 TEST(Cli, SynthRefusesABadMassBeforeSynthesizing) {
   const std::string dir = TempDir("mass");
   ASSERT_EQ(RunHumsynth("generate --frames 20 -o " + dir + "/in").status, 0);
-  const CommandResult bad =
-      RunHumsynth("synth " + dir + "/in/capture.c3d --mass 0 -o " + dir + "/out");
-  EXPECT_EQ(bad.status, 2);
-  EXPECT_THAT(bad.output, HasSubstr("--mass"));
+  ExpectBadInput("synth " + dir + "/in/capture.c3d --mass 0 -o " + dir + "/out", "--mass");
   EXPECT_NE(std::system(("test -e " + dir + "/out/skeleton.json").c_str()), 0);
 }
 
@@ -165,24 +167,13 @@ TEST(Cli, BadInputExitsWithTwoAndNamesTheFile) {
       std::system(
           ("mkdir -p " + dir + " && printf 'not a c3d file at all' > " + dir + "/x.c3d").c_str()),
       0);
-  const CommandResult bad = RunHumsynth("inspect " + dir + "/x.c3d");
-  EXPECT_EQ(bad.status, 2);
-  EXPECT_THAT(bad.output, HasSubstr(dir + "/x.c3d"));
-  const CommandResult missing = RunHumsynth("inspect " + dir + "/absent.trc");
-  EXPECT_EQ(missing.status, 2);
-  EXPECT_THAT(missing.output, HasSubstr("absent.trc"));
-  const CommandResult unknown = RunHumsynth("inspect " + dir + "/x.xyz");
-  EXPECT_EQ(unknown.status, 2);
-  EXPECT_THAT(unknown.output, HasSubstr("unknown capture format"));
-  const CommandResult motion = RunHumsynth("generate --motion jog -o " + dir + "/g");
-  EXPECT_EQ(motion.status, 2);
-  EXPECT_THAT(motion.output, HasSubstr("unknown motion 'jog'"));
+  ExpectBadInput("inspect " + dir + "/x.c3d", dir + "/x.c3d");
+  ExpectBadInput("inspect " + dir + "/absent.trc", "absent.trc");
+  ExpectBadInput("inspect " + dir + "/x.xyz", "unknown capture format");
+  ExpectBadInput("generate --motion jog -o " + dir + "/g", "unknown motion 'jog'");
   const CommandResult frame = RunHumsynth("generate --frames 20 -o " + dir + "/g");
   ASSERT_EQ(frame.status, 0);
-  const CommandResult out_of_range =
-      RunHumsynth("inspect --json --frame 20 " + dir + "/g/capture.c3d");
-  EXPECT_EQ(out_of_range.status, 2);
-  EXPECT_THAT(out_of_range.output, HasSubstr("--frame 20"));
+  ExpectBadInput("inspect --json --frame 20 " + dir + "/g/capture.c3d", "--frame 20");
 }
 
 TEST(Cli, ReplayAfterSynthWritesTheTrackingReport) {
@@ -210,15 +201,9 @@ TEST(Cli, ReplayAfterSynthWritesTheTrackingReport) {
 TEST(Cli, ReplayWithoutItsFilesOrWithBadOptionsExitsWithTwo) {
   const std::string dir = TempDir("replay_bad");
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
-  const CommandResult missing = RunHumsynth("replay " + dir);
-  EXPECT_EQ(missing.status, 2);
-  EXPECT_THAT(missing.output, HasSubstr(dir + "/avatar.xml"));
-  const CommandResult root = RunHumsynth("replay " + dir + " --root floating");
-  EXPECT_EQ(root.status, 2);
-  EXPECT_THAT(root.output, HasSubstr("--root"));
-  const CommandResult step = RunHumsynth("replay " + dir + " --timestep -0.001");
-  EXPECT_EQ(step.status, 2);
-  EXPECT_THAT(step.output, HasSubstr("--timestep"));
+  ExpectBadInput("replay " + dir, dir + "/avatar.xml");
+  ExpectBadInput("replay " + dir + " --root floating", "--root");
+  ExpectBadInput("replay " + dir + " --timestep -0.001", "--timestep");
 }
 
 }  // namespace

@@ -10,16 +10,8 @@
 namespace humsynth::synth {
 namespace {
 
-// The angle between two lines through the origin; atan2 keeps small angles exact where acos of a
-// dot product near 1 cannot resolve below sqrt(eps) ≈ 1.5e-8.
-double AxisAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), std::abs(a.dot(b)));
-}
-
-// Distance from point p to the line through c along g.
-double LineDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& g) {
-  return (p - c).cross(g.normalized()).norm();
-}
+using testing::AxisAngle;
+using testing::LineDistance;
 
 TEST(JointEstimate, ExactOnNoiseFreeMotion) {
   PerformerOptions options;

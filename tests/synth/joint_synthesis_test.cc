@@ -11,15 +11,10 @@
 namespace humsynth::synth {
 namespace {
 
+using testing::AxisAngle;
+using testing::LineDistance;
+
 constexpr double kDeg = M_PI / 180.0;
-
-double AxisAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), std::abs(a.dot(b)));
-}
-
-double LineDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& g) {
-  return (p - c).cross(g.normalized()).norm();
-}
 
 JointSolution Solve(const SkeletonJoint& truth, const SegmentFrames& frames,
                     const JointSynthesisOptions& options = {}) {

@@ -16,6 +16,9 @@
 namespace humsynth::synth {
 namespace {
 
+using testing::AxisAngle;
+using testing::LineDistance;
+
 using ::testing::HasSubstr;
 
 TEST(SynthesizeSkeleton, WholeNoiseFreePerformer) {
@@ -42,10 +45,6 @@ TEST(SynthesizeSkeleton, WholeNoiseFreePerformer) {
   // The root is the captured pelvis frame.
   EXPECT_LE(PositionError(r.trajectory.root[123], p.true_segments.find("pelvis")->pose[123]),
             1e-12);
-}
-
-double AxisAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), std::abs(a.dot(b)));
 }
 
 struct WorstErrors {
@@ -117,7 +116,7 @@ TEST(SynthesizeSkeleton, BeatsTheClosedFormEstimatesOnNoisyDataWithSoftTissueArt
     const SkeletonJoint& truth = *p.truth.find(joint.name);
     if (truth.type == JointType::kRigid) continue;
     auto error = [&](const Eigen::Vector3d& centre, const std::vector<Eigen::Vector3d>& axes) {
-      double e = truth.type == JointType::kRevolute ? (truth.center - centre).cross(axes[0]).norm()
+      double e = truth.type == JointType::kRevolute ? LineDistance(truth.center, centre, axes[0])
                                                     : (centre - truth.center).norm();
       for (std::size_t k = 0; k < axes.size() && truth.type != JointType::kSpherical; ++k) {
         e += 0.1 * AxisAngle(axes[k], truth.axes[k]);

@@ -70,6 +70,10 @@ struct JointSolution {
 JointSolution SolveJoint(const std::string& name, JointType type, const JointMotion& motion,
                          const JointEstimate& initial, const JointSynthesisOptions& options = {});
 
+/// The observed range of each of `joint`'s hinges over `angles` (sample-major), from the
+/// reference configuration (0) out.
+std::vector<HingeRange> ObservedRanges(const Joint& joint, const std::vector<double>& angles);
+
 /// The three errors of a joint model against its data, sample by sample, summarised; position
 /// errors are measured at `point` (world, reference configuration). The model is J(θ)·offset.
 JointErrors MeasureJointErrors(const Joint& joint, const std::vector<double>& angles,
