@@ -22,6 +22,9 @@ DualQuaterniond RigidCorrection(const double* x, const Eigen::Vector3d& c) {
   return DualQuaterniond::FromRotationTranslation(q, c - q * c + shift);
 }
 
+// How many of x's numbers a link owns: its hinges, or 6 for a rigid link (RigidCorrection).
+int Unknowns(const ReferenceLink& link) { return link.joint.dof() ? link.joint.dof() : 6; }
+
 // K_child of every link at angles x (all links' hinges, in link order).
 std::vector<DualQuaterniond> ChildOffsets(const std::vector<ReferenceLink>& links,
                                           const std::vector<int>& first, const Eigen::VectorXd& x) {
@@ -66,7 +69,7 @@ std::vector<std::vector<double>> ReferenceAngles(const std::vector<ReferenceLink
   std::size_t markers = 0;
   for (std::size_t j = 0; j < links.size(); ++j) {
     first[j] = unknowns;
-    unknowns += links[j].joint.dof() ? links[j].joint.dof() : 6;
+    unknowns += Unknowns(links[j]);
     const SegmentTrack* child = links[j].child;
     if (!child || child->marker_shape.size() != child->reference_markers.size()) continue;
     for (const Eigen::Vector3d& seen : child->reference_markers) markers += seen.allFinite();
@@ -102,8 +105,7 @@ std::vector<std::vector<double>> ReferenceAngles(const std::vector<ReferenceLink
   }
   std::vector<std::vector<double>> out(links.size());
   for (std::size_t j = 0; j < links.size(); ++j) {
-    out[j].assign(x.data() + first[j],
-                  x.data() + first[j] + (links[j].joint.dof() ? links[j].joint.dof() : 6));
+    out[j].assign(x.data() + first[j], x.data() + first[j] + Unknowns(links[j]));
   }
   return out;
 }
