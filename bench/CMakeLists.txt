@@ -23,3 +23,8 @@ target_link_libraries(paper_study PRIVATE humsynth::synth)
 target_compile_definitions(paper_study PRIVATE
   HUMSYNTH_DEFAULT_SHARED_DIR="${HUMSYNTH_SHARED_DIR}")
 humsynth_set_warnings(paper_study)
+
+# Accuracy against the truth with and without the child offset and reference fit, over seeds.
+add_executable(reference_noise_study reference_noise_study.cc)
+target_link_libraries(reference_noise_study PRIVATE humsynth::synth)
+humsynth_set_warnings(reference_noise_study)
