@@ -2,7 +2,8 @@
 // error measurement, and the inverse dynamics computed up front) beside bare mj_step on the same
 // model in the same process, and the real-time factor at a 1 ms step. Generated walks of 2 s and
 // 20 s at 120 Hz on the avatar of their true skeleton: no contacts (the avatar alone has no
-// floor). The whole replay is timed, setup included, so the short one shows the fixed cost.
+// floor). The whole replay is timed, so the short one shows the fixed cost; a replayer's first
+// run, which also computes the capture's inverse dynamics, is timed on its own.
 
 #include <benchmark/benchmark.h>
 #include <humsynth/mjcf_export/avatar_mjcf.h>
@@ -88,6 +89,24 @@ BENCHMARK(BM_ReplayDynamic)
                     static_cast<int>(sim::FeedForward::kInverseDynamics)}})
     ->Unit(benchmark::kMillisecond);
 
+// A replayer's first run also pays the inverse-dynamics pass over the capture (the torques it
+// needs, and the inverse feed-forward); later runs with the same root and gravity reuse it.
+void BM_ReplayDynamicFirstRun(benchmark::State& state) {
+  const Setup& s = GetSetup(static_cast<int>(state.range(0)));
+  sim::ReplayOptions options;
+  options.timestep_s = kStep;
+  options.feed_forward = sim::FeedForward::kInverseDynamics;
+  for (auto _ : state) {
+    state.PauseTiming();
+    sim::Replayer fresh(*s.model, s.performer.truth_trajectory, s.performer.true_segments);
+    state.ResumeTiming();
+    sim::ReplayRun run = fresh.Run(sim::ReplayMode::kDynamic, options);
+    benchmark::DoNotOptimize(run.errors.data());
+  }
+  SetCounters(state, s.steps);
+}
+BENCHMARK(BM_ReplayDynamicFirstRun)->Arg(240)->Arg(2400)->Unit(benchmark::kMillisecond);
+
 void BM_ReplayKinematic(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
   const Setup& s = GetSetup(frames);
@@ -113,6 +132,8 @@ int main(int argc, char** argv) {
                       std::string("BM_ReplayDynamic/") + frames + "/2", bare);
     reporter.AddRatio("dynamic replay " + seconds + ", no ff / bare mj_step",
                       std::string("BM_ReplayDynamic/") + frames + "/0", bare);
+    reporter.AddRatio("dynamic replay " + seconds + ", first run (inverse dynamics) / bare",
+                      std::string("BM_ReplayDynamicFirstRun/") + frames, bare);
   }
   reporter.AddRatio("kinematic replay 20 s / bare mj_step 20 s", "BM_ReplayKinematic/2400",
                     "BM_BareMjStep/2400");

@@ -41,6 +41,26 @@ ModelPtr ModelFor(const mjModel& bound, const ReplayOptions& options) {
   return m;
 }
 
+// The reference motion for this run's root and gravity, computed on first use.
+std::shared_ptr<const ReferenceMotion> Reference(const ReplayBinding& b, const mjModel& m,
+                                                 const ReplayOptions& options, mjData& scratch,
+                                                 std::vector<std::string>& notes) {
+  const std::lock_guard<std::mutex> lock(b.references_mutex);
+  auto cached = std::find_if(b.references.begin(), b.references.end(), [&](const auto& c) {
+    return c.root == options.root && c.gravity == options.gravity;
+  });
+  if (cached == b.references.end()) {
+    internal::CachedReference fresh;
+    fresh.root = options.root;
+    fresh.gravity = options.gravity;
+    fresh.motion =
+        std::make_shared<const ReferenceMotion>(b, m, options.root, scratch, fresh.notes);
+    cached = b.references.insert(b.references.end(), std::move(fresh));
+  }
+  notes.insert(notes.end(), cached->notes.begin(), cached->notes.end());
+  return cached->motion;
+}
+
 void FinishRun(const ReplayBinding& b, ReplayRun& run) {
   internal::Summarise(run);
   run.notes.insert(run.notes.begin(), b.notes.begin(), b.notes.end());
@@ -76,12 +96,15 @@ ReplayRun RunKinematic(const ReplayBinding& b, const ReplayOptions& options) {
   run.timestep_s = n >= 2 ? (t.time_s.back() - t.time_s.front()) / (n - 1) : 0.0;
   ModelPtr m = ModelFor(*b.model, options);
   DataPtr d = MakeData(*m);
-  const ReferenceMotion ref(b, *m, options.root, *d, run.notes);
+  const std::shared_ptr<const ReferenceMotion> reference = Reference(b, *m, options, *d, run.notes);
+  const ReferenceMotion& ref = *reference;
+  internal::SitePoses poses;
   for (int f = 0; f < n; ++f) {
     std::copy_n(ref.qpos(f), m->nq, d->qpos);
     mj_kinematics(m.get(), d.get());
+    internal::ReadSitePoses(b, *d, poses);
     run.time_s.push_back(t.time_s[f]);
-    internal::MeasureFrame(b, *d, f, options.root, run);
+    internal::MeasureFrame(b, poses, f, options.root, run);
     ++run.steps;
     if (options.progress && f % 256 == 0) options.progress(static_cast<double>(f) / n);
   }
@@ -96,9 +119,14 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
   ModelPtr model = ModelFor(*b.model, options);
   const mjModel* m = model.get();
   run.timestep_s = m->opt.timestep;
+  // One mjData for the reference and the simulation: an avatar's arena is megabytes, and
+  // between two steps only qpos, qvel, ctrl, qfrc_applied and time carry over (mj_step recomputes
+  // everything else from them first).
   DataPtr data = MakeData(*m);
-  DataPtr probe = MakeData(*m);  // the state at a frame time, between two steps
-  const ReferenceMotion ref(b, *m, options.root, *probe, run.notes);
+  const std::shared_ptr<const ReferenceMotion> reference =
+      Reference(b, *m, options, *data, run.notes);
+  const ReferenceMotion& ref = *reference;
+  mj_resetData(m, data.get());
   run.inverse_torque = InverseTorques(b, ref);
   if (!b.missing_actuators.empty()) {
     std::string names;
@@ -121,7 +149,6 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
 
   mjData* d = data.get();
   std::vector<mjtNum> qpos_ref(m->nq), qvel_ref(m->nv), force_ref(m->nv);
-  std::vector<mjtNum> qpos_before(m->nq), qvel_between(m->nv);
   int cursor = 0;
   const double t0 = ref.time(0);
   const double t_end = ref.time(ref.frameCount() - 1);
@@ -133,6 +160,9 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
   std::copy(qvel_ref.begin(), qvel_ref.end(), d->qvel);
   d->time = t0;
   internal::TorqueAccumulator actuator(hinges);
+  // The compared sites at the last two step times, and at a frame time between them.
+  internal::SitePoses before, now, between;
+  const bool euler = m->opt.integrator == mjINT_EULER;
   int frame = 0;
   double t_before = t0;
   const int root_q = b.root_qpos, root_v = b.root_dof;
@@ -143,22 +173,6 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
     // The root follows the reference (fixed: a constant pose at rest).
     std::copy_n(&qpos_ref[root_q], 7, d->qpos + root_q);
     std::copy_n(&qvel_ref[root_v], 6, d->qvel + root_v);
-
-    // Frames in (t_before, t]: the state between the two steps, linear in MuJoCo's own sense.
-    while (frame < ref.frameCount() && ref.time(frame) <= t + 1e-12) {
-      const double span = t - t_before;
-      std::copy_n(d->qpos, m->nq, probe->qpos);
-      if (span > 0) {
-        mj_differentiatePos(m, qvel_between.data(), span, qpos_before.data(), d->qpos);
-        std::copy(qpos_before.begin(), qpos_before.end(), probe->qpos);
-        mj_integratePos(m, probe->qpos, qvel_between.data(), ref.time(frame) - t_before);
-      }
-      mj_kinematics(m, probe.get());
-      run.time_s.push_back(ref.time(frame));
-      internal::MeasureFrame(b, *probe, frame, options.root, run);
-      ++frame;
-    }
-    if (step == step_count) break;
 
     for (std::size_t h = 0; h < hinges; ++h) {
       const int dof = b.hinge_dof[h];
@@ -177,23 +191,51 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
       // The root wrench the captured motion needs, so the hinges feel the root's acceleration.
       for (int i = 0; i < 6; ++i) d->qfrc_applied[root_v + i] = force_ref[root_v + i];
     }
-    std::copy_n(d->qpos, m->nq, qpos_before.data());
-    t_before = t;
-    mj_step(m, d);
-    ++run.steps;
+    // Sites are read only at the steps either side of a frame time. Euler's mj_step leaves the
+    // kinematics of the state at t in d (its forward pass precedes the integration), so they come
+    // free with the step; other integrators, and the last time, which has no step, need their own.
+    const bool wanted = frame < ref.frameCount() && ref.time(frame) <= t + dt + 1e-12;
+    const bool after_step = euler && step < step_count;
+    if (wanted && !after_step) {
+      mj_kinematics(m, d);
+      internal::ReadSitePoses(b, *d, now);
+    }
+    if (step < step_count) {
+      mj_step(m, d);
+      ++run.steps;
+      if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQVEL].number > 0 ||
+          d->warning[mjWARN_BADQPOS].number > 0) {
+        // MuJoCo has reset the state: what follows would not be this motion.
+        run.divergence.diverged = true;
+        run.divergence.time_s = t;
+        break;
+      }
+    }
+    if (wanted && after_step) internal::ReadSitePoses(b, *d, now);
+    if (wanted && before.empty()) before = now;
+
+    // Frames in (t_before, t], between the sites of the two steps around them.
+    while (frame < ref.frameCount() && ref.time(frame) <= t + 1e-12) {
+      const double span = t - t_before;
+      const double alpha =
+          span > 0 ? std::clamp((ref.time(frame) - t_before) / span, 0.0, 1.0) : 1.0;
+      internal::InterpolatePoses(before, now, alpha, between);
+      run.time_s.push_back(ref.time(frame));
+      internal::MeasureFrame(b, between, frame, options.root, run);
+      ++frame;
+    }
+    if (step == step_count) break;
+    if (wanted) {
+      std::swap(before, now);
+      t_before = t;
+    }
+
     // The servo's torque on the joint: its P term and feed-forward through the actuator, its D
     // term through the joint damping the avatar uses for it (qfrc_passive, from this step).
     for (std::size_t h = 0; h < hinges; ++h) {
       actuator.Add(h, d->actuator_force[b.hinge_actuator[h]] + d->qfrc_passive[b.hinge_dof[h]]);
     }
     actuator.Count();
-    if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQVEL].number > 0 ||
-        d->warning[mjWARN_BADQPOS].number > 0) {
-      // MuJoCo has reset the state: what follows would not be this motion.
-      run.divergence.diverged = true;
-      run.divergence.time_s = t;
-      break;
-    }
     if (options.progress && step % 4096 == 0) {
       options.progress(static_cast<double>(step) / static_cast<double>(step_count));
     }

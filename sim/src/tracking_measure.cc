@@ -40,14 +40,31 @@ struct Pool {
 
 }  // namespace
 
-void MeasureFrame(const ReplayBinding& b, const mjData& data, int frame, RootMode root,
-                  ReplayRun& run) {
+void ReadSitePoses(const ReplayBinding& b, const mjData& data, SitePoses& poses) {
   const mjModel& m = *b.model;
+  poses.resize(b.targets.size() + 1);
+  for (std::size_t k = 0; k < b.targets.size(); ++k) poses[k] = SitePose(m, data, b.target_site[k]);
+  poses.back() = b.pelvis_site >= 0 ? SitePose(m, data, b.pelvis_site) : synth::DualQuaterniond();
+}
+
+void InterpolatePoses(const SitePoses& before, const SitePoses& after, double alpha,
+                      SitePoses& poses) {
+  poses.resize(before.size());
+  for (std::size_t k = 0; k < before.size(); ++k) {
+    const Eigen::Vector3d p =
+        before[k].translation() + alpha * (after[k].translation() - before[k].translation());
+    poses[k] = synth::DualQuaterniond::FromRotationTranslation(
+        before[k].rotation().slerp(alpha, after[k].rotation()), p);
+  }
+}
+
+void MeasureFrame(const ReplayBinding& b, const SitePoses& poses, int frame, RootMode root,
+                  ReplayRun& run) {
   const double nan = std::nan("");
   const bool pelvis_known = b.pelvis_track && b.pelvis_track->tracked[frame];
   synth::DualQuaterniond sim_from_world, capture_from_world;
   if (root == RootMode::kFixed && pelvis_known) {
-    sim_from_world = SitePose(m, data, b.pelvis_site).conjugate();
+    sim_from_world = poses.back().conjugate();
     capture_from_world = b.pelvis_track->pose[frame].conjugate();
   }
   for (std::size_t k = 0; k < b.targets.size(); ++k) {
@@ -58,7 +75,7 @@ void MeasureFrame(const ReplayBinding& b, const mjData& data, int frame, RootMod
     }
     synth::DualQuaterniond captured = track.pose[frame];
     if (b.targets[k].end) captured = captured * b.targets[k].offset;
-    const synth::DualQuaterniond simulated = SitePose(m, data, b.target_site[k]);
+    const synth::DualQuaterniond& simulated = poses[k];
     // Driven compares in the world: no frame change, and two products fewer per site.
     run.errors.push_back(
         root == RootMode::kFixed

@@ -157,6 +157,13 @@ TEST_F(Replay, InverseTorquesOfAStillPoseAreGravity) {
   for (const TorqueSummary& t : replayer.Run(ReplayMode::kKinematic, fixed).inverse_torque) {
     EXPECT_NEAR(t.peak_nm, 0.0, 1e-9);
   }
+  // Gravity back on, now dynamic: the replayer's inverse dynamics for this setting, not the
+  // last run's, so exactly the first run's numbers.
+  fixed.gravity = true;
+  const ReplayRun again = replayer.Run(ReplayMode::kDynamic, fixed);
+  for (std::size_t h = 0; h < n; ++h) {
+    EXPECT_EQ(again.inverse_torque[h].peak_nm, run.inverse_torque[h].peak_nm) << still.hinges[h];
+  }
 }
 
 TEST_F(Replay, WithoutFeedForwardTheServosLagBehind) {

@@ -5,10 +5,24 @@
 #include <humsynth/sim/mujoco_model.h>
 #include <humsynth/sim/replay.h>
 
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 namespace humsynth::sim::internal {
+
+class ReferenceMotion;
+
+/// A reference motion already computed for a root mode and gravity setting, with the notes its
+/// construction made. The inverse-dynamics pass is a property of the capture, not of a run:
+/// `--mode both` and repeated runs share it.
+struct CachedReference {
+  RootMode root = RootMode::kFixed;
+  bool gravity = true;
+  std::shared_ptr<const ReferenceMotion> motion;
+  std::vector<std::string> notes;
+};
 
 struct ReplayBinding {
   ModelPtr model;
@@ -30,6 +44,9 @@ struct ReplayBinding {
   std::vector<const synth::SegmentTrack*> target_track;
   const synth::SegmentTrack* pelvis_track = nullptr;  // null when the pelvis is never tracked
   std::vector<std::string> notes;
+
+  mutable std::mutex references_mutex;  // Run() is const and may be called from several threads
+  mutable std::vector<CachedReference> references;
 };
 
 /// See Replayer's constructor.

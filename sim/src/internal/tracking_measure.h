@@ -11,11 +11,21 @@
 
 namespace humsynth::sim::internal {
 
-/// Appends one frame's errors (one per target) to `run.errors`: the sites of `data` (after
-/// mj_kinematics) against capture frame `frame`, in the world (driven) or the pelvis segment
-/// frame (fixed). NaN where the capture does not track the target's segment, or (fixed) the
-/// pelvis, in that frame.
-void MeasureFrame(const ReplayBinding& binding, const mjData& data, int frame, RootMode root,
+/// The world poses a run compares: one per target, then the pelvis frame's (identity when the
+/// model has none), read after mj_kinematics.
+using SitePoses = std::vector<synth::DualQuaterniond>;
+void ReadSitePoses(const ReplayBinding& binding, const mjData& data, SitePoses& poses);
+
+/// The poses at `alpha` of the way from `before` to `after` (positions linear, rotations by
+/// slerp): between two simulation steps a millisecond apart, this differs from the kinematics of
+/// the interpolated state by about a·dt²/8, micrometres for a hand, and costs no mj_kinematics.
+void InterpolatePoses(const SitePoses& before, const SitePoses& after, double alpha,
+                      SitePoses& poses);
+
+/// Appends one frame's errors (one per target) to `run.errors`: the simulated `poses` against
+/// capture frame `frame`, in the world (driven) or the pelvis segment frame (fixed). NaN where
+/// the capture does not track the target's segment, or (fixed) the pelvis, in that frame.
+void MeasureFrame(const ReplayBinding& binding, const SitePoses& poses, int frame, RootMode root,
                   ReplayRun& run);
 
 /// Fills run.segments, run.ends and run.chains from run.errors.
