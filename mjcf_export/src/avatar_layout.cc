@@ -70,6 +70,10 @@ bool IsChainEnd(const std::string& segment) {
 // Capsule radius as a fraction of the segment's length: drawn and collided proportions of an
 // average adult, not used for mass or inertia (those are de Leva's). The foot's is kept thin
 // because the foot capsule runs from the ankle to the toe point, above the sole.
+// Below this the foot capsule is not thinned to meet the floor: the capture's floor is then not
+// at z = 0 or the foot is below it, and a thinner foot would not help.
+constexpr double kMinFootRadiusM = 0.005;
+
 double CapsuleRadiusFraction(const std::string& segment) {
   static const std::map<std::string, double> fractions = {
       {"pelvis", 0.45}, {"thorax", 0.2}, {"head", 0.35},  {"upper_arm", 0.14}, {"forearm", 0.12},
@@ -375,7 +379,14 @@ void AddMassAndCapsules(const AvatarOptions& options, Tree& tree) {
     body.inertia_world = body.principal_axes_world * body.principal_moments.asDiagonal() *
                          body.principal_axes_world.transpose();
 
-    const double radius = CapsuleRadiusFraction(body.name) * length;
+    double radius = CapsuleRadiusFraction(body.name) * length;
+    const double lowest = std::min(body.proximal.z(), body.distal.z());
+    if (BaseName(body.name) == "foot" && lowest >= kMinFootRadiusM && lowest < radius) {
+      // The capture's floor is z = 0 (DESIGN's world frame). A foot reaching below it at the
+      // reference would kick the avatar off the floor the moment a scene starts from its
+      // keyframe, so where the capsule's axis stays above the floor its sole just touches it.
+      radius = lowest;
+    }
     body.capsules.push_back({body.name + "_capsule", body.proximal, body.distal, radius});
     const std::string main = MainChild(body.name);
     for (int c : body.children) {

@@ -438,4 +438,33 @@ TEST_F(Avatar, SceneOpensTheAvatarBesideItAndOnlyTheFloorIsTouched) {
 }
 
 }  // namespace
+TEST_F(Avatar, NoCapsuleReachesBelowTheFloorAtTheReference) {
+  // Generated performers stand on z = 0 at their first frame (walk and dance may have a foot in
+  // the air). Before the foot capsules were fitted to the floor they reached up to 2 cm below
+  // it; now the lowest point of every capsule is at or above the floor, to rounding (1e-9 m).
+  for (const auto motion : {synth::PerformerMotion::kWalk, synth::PerformerMotion::kRom,
+                            synth::PerformerMotion::kDance}) {
+    for (int seed = 1; seed <= 4; ++seed) {
+      synth::PerformerOptions options;
+      options.motion = motion;
+      options.seed = seed;
+      options.frames = 2;
+      const synth::Performer p = synth::GeneratePerformer(options);
+      ModelPtr m = LoadModelFromString(mjcf::AvatarToMjcf(p.truth), "avatar.xml");
+      DataPtr d = MakeData(*m);
+      mj_resetDataKeyframe(m.get(), d.get(), 0);
+      mj_forward(m.get(), d.get());
+      for (int g = 0; g < m->ngeom; ++g) {
+        if (m->geom_type[g] != mjGEOM_CAPSULE) continue;
+        // Capsule: size = (radius, half-length) along the geom's z axis (xmat's third column).
+        const double lowest = d->geom_xpos[3 * g + 2] -
+                              std::abs(d->geom_xmat[9 * g + 8]) * m->geom_size[3 * g + 1] -
+                              m->geom_size[3 * g];
+        EXPECT_GE(lowest, -1e-9) << "seed " << seed << " motion " << static_cast<int>(motion)
+                                 << ": " << mj_id2name(m.get(), mjOBJ_GEOM, g);
+      }
+    }
+  }
+}
+
 }  // namespace humsynth::sim
