@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 #include "internal/reference_motion.h"
 #include "internal/replay_binding.h"
@@ -31,6 +33,41 @@ const char* WarningName(int warning) {
       "mjWARN_BADQPOS", "mjWARN_BADQVEL",     "mjWARN_BADQACC",   "mjWARN_BADCTRL"};
   return kNames[warning];
 }
+
+std::string Fixed(double value, int digits) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << value;
+  return out.str();
+}
+
+// Times of flagged simulation steps, merged into spans for a note a person can read.
+class TimeSpans {
+ public:
+  void Add(double t) {
+    ++steps_;
+    if (!spans_.empty() && t - spans_.back().second < 0.05) {
+      spans_.back().second = t;
+    } else {
+      spans_.emplace_back(t, t);
+    }
+  }
+  bool empty() const { return spans_.empty(); }
+  long steps() const { return steps_; }
+  std::string Describe() const {
+    std::string text;
+    const std::size_t shown = std::min<std::size_t>(spans_.size(), 8);
+    for (std::size_t i = 0; i < shown; ++i) {
+      text += (i ? ", " : "") + Fixed(spans_[i].first, 3);
+      if (spans_[i].second > spans_[i].first) text += "–" + Fixed(spans_[i].second, 3);
+    }
+    if (spans_.size() > shown) text += " and " + std::to_string(spans_.size() - shown) + " more";
+    return text;
+  }
+
+ private:
+  std::vector<std::pair<double, double>> spans_;
+  long steps_ = 0;
+};
 
 // A copy of the bound model with the run's gravity and timestep.
 ModelPtr ModelFor(const mjModel& bound, const ReplayOptions& options) {
@@ -160,6 +197,8 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
   std::copy(qvel_ref.begin(), qvel_ref.end(), d->qvel);
   d->time = t0;
   internal::TorqueAccumulator actuator(hinges);
+  std::vector<double> offsets(hinges);
+  TimeSpans jumps;
   // The compared sites at the last two step times, and at a frame time between them.
   internal::SitePoses before, now, between;
   const bool euler = m->opt.integrator == mjINT_EULER;
@@ -174,12 +213,21 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
     std::copy_n(&qpos_ref[root_q], 7, d->qpos + root_q);
     std::copy_n(&qvel_ref[root_v], 6, d->qvel + root_v);
 
+    bool jump = false;
     for (std::size_t h = 0; h < hinges; ++h) {
       const int dof = b.hinge_dof[h];
       double offset = 0.0;
       if (velocity) offset += kv[h] * qvel_ref[dof];
       if (inverse) offset += force_ref[dof];
-      const double ctrl = qpos_ref[b.hinge_qpos[h]] + offset / kp[h];
+      offsets[h] = offset / kp[h];
+      if (std::abs(offsets[h]) > options.max_feed_forward_rad) {
+        jump = true;
+        offsets[h] = 0.0;
+      }
+    }
+    if (jump) jumps.Add(t);
+    for (std::size_t h = 0; h < hinges; ++h) {
+      const double ctrl = qpos_ref[b.hinge_qpos[h]] + offsets[h];
       if (!std::isfinite(ctrl)) {
         // MuJoCo would zero every control without a word; the inputs were checked, so this is ours.
         throw std::runtime_error("replay: actuator " + b.trajectory.hinges[h] +
@@ -187,9 +235,11 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
       }
       d->ctrl[b.hinge_actuator[h]] = ctrl;
     }
-    if (inverse) {
+    if (inverse && !jump) {
       // The root wrench the captured motion needs, so the hinges feel the root's acceleration.
       for (int i = 0; i < 6; ++i) d->qfrc_applied[root_v + i] = force_ref[root_v + i];
+    } else if (inverse) {
+      std::fill_n(d->qfrc_applied + root_v, 6, 0.0);
     }
     // Sites are read only at the steps either side of a frame time. Euler's mj_step leaves the
     // kinematics of the state at t in d (its forward pass precedes the integration), so they come
@@ -254,6 +304,14 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
       run.errors.insert(run.errors.end(), b.targets.size(), {nan, nan, nan});
     }
   }
+  if (!jumps.empty()) {
+    run.notes.push_back(
+        "the feed-forward would have moved a servo's target more than " +
+        Fixed(options.max_feed_forward_rad, 2) + " rad from the trajectory (a " +
+        "jump or noise in it, not a body's motion) in " + std::to_string(jumps.steps()) +
+        " steps; there the hinge ran on its servo alone and the root without its wrench: t = " +
+        jumps.Describe() + " s");
+  }
   run.actuator_torque = actuator.Summary();
   FinishRun(b, run);
   return run;
@@ -296,6 +354,10 @@ void ReplayOptions::Validate() const {
   if (!(timestep_s == 0.0 || (timestep_s >= 1e-6 && timestep_s <= 0.1))) {
     throw InputError("--timestep must be 1e-6..0.1 s (or 0 for the model's), got " +
                      std::to_string(timestep_s));
+  }
+  if (!(max_feed_forward_rad > 0.0)) {
+    throw InputError("the feed-forward limit must be a positive angle in rad, got " +
+                     std::to_string(max_feed_forward_rad));
   }
 }
 

@@ -278,6 +278,52 @@ TEST_F(Replay, TrackingJsonHasTheDesignedKeys) {
   EXPECT_THAT(csv, HasSubstr("\ndynamic,11,"));
 }
 
+TEST_F(Replay, AJumpInTheTrajectoryRunsOnTheServoAloneAndIsNamed) {
+  // One frame of the left elbow 2.5 rad off (a marker swap's signature): its finite-difference
+  // q̇ and q̈ (≈ 300 rad/s, 7e4 rad/s² at 120 Hz) would ask the feed-forward to move the servo's
+  // target radians away. Those steps run on the servo alone, the rest of the walk keeps its
+  // feed-forward: the other chains stay within 2 mm rms of the jump-free replay (a fifth of the
+  // 10 mm dynamic-vs-kinematic bound), and fed forward in full the jump shakes them at least five
+  // times more.
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 240);
+  synth::Trajectory jumped = p.truth_trajectory;
+  const std::size_t n = jumped.hinges.size();
+  const std::size_t elbow =
+      std::find(jumped.hinges.begin(), jumped.hinges.end(), "elbow_l_1") - jumped.hinges.begin();
+  ASSERT_LT(elbow, n);
+  jumped.angles[120 * n + elbow] += 2.5;
+  const ModelPtr model = Avatar(p.truth);
+  ReplayOptions options;
+  options.root = RootMode::kDriven;
+  const ReplayRun clean =
+      Replayer(*model, p.truth_trajectory, p.true_segments).Run(ReplayMode::kDynamic, options);
+  const ReplayRun run =
+      Replayer(*model, jumped, p.true_segments).Run(ReplayMode::kDynamic, options);
+  options.max_feed_forward_rad = 1e9;
+  const ReplayRun unguarded =
+      Replayer(*model, jumped, p.true_segments).Run(ReplayMode::kDynamic, options);
+  EXPECT_FALSE(run.divergence.diverged);
+  // The jump is at 1.000 s; q̇ and q̈ at the frames either side (0.992, 1.008 s) carry it, and
+  // interpolation spreads it to the frame intervals around them: the note's first time lies
+  // within two frame intervals (1/60 s) before the jump.
+  const auto note = std::find_if(run.notes.begin(), run.notes.end(), [](const std::string& text) {
+    return text.find("servo alone") != std::string::npos;
+  });
+  ASSERT_NE(note, run.notes.end()) << ::testing::PrintToString(run.notes);
+  const double first = std::stod(note->substr(note->find("t = ") + 4));
+  EXPECT_GE(first, 1.0 - 2.0 / 120.0 - 1e-9) << *note;
+  EXPECT_LE(first, 1.0) << *note;
+  for (const char* chain : {"leg_l", "leg_r", "arm_r", "head"}) {
+    const double guarded = run.chains.at(chain).pos_rms_m - clean.chains.at(chain).pos_rms_m;
+    EXPECT_LT(guarded, 0.002) << chain;
+    if (!unguarded.divergence.diverged) {
+      EXPECT_GT(unguarded.chains.at(chain).pos_rms_m - clean.chains.at(chain).pos_rms_m,
+                5.0 * guarded)
+          << chain;
+    }
+  }
+}
+
 TEST(ReplayDivergence, IsReportedNotHidden) {
   // Servos 10^4 times stiffer than the exporter's, at a 20 ms step: explicit Euler in the position
   // gain blows up within a few steps, MuJoCo flags a bad qacc/qvel and resets the state.

@@ -56,6 +56,13 @@ struct ReplayOptions {
   /// captured motion needs, with the matching root wrench applied to the root (gravity and
   /// inertia no longer bend the limbs away from the target).
   FeedForward feed_forward = FeedForward::kInverseDynamics;
+  /// The most the feed-forward may move a servo's target from the reference, radians. Following
+  /// a body, the offsets stay small (gravity on a hip: ~0.02 rad); a jump in the trajectory (a
+  /// marker swap, a decomposition passing near gimbal lock) gives q̇ and q̈ from finite
+  /// differences that ask for hundreds of radians and blow the simulation up. At a step where a
+  /// hinge would exceed this, that hinge runs on its servo alone and the root without its wrench
+  /// (which carries the jump's reaction), and the run's notes say at which times.
+  double max_feed_forward_rad = 1.0;
   /// Called now and then with the fraction done, 0..1 (a progress line); may be empty.
   std::function<void(double)> progress;
 
