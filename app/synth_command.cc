@@ -29,21 +29,23 @@ void LogObservability(const synth::Skeleton& skeleton, std::ostream& log) {
   constexpr double kDeg = 180.0 / M_PI;
   char line[256];
   for (const synth::SkeletonJoint& j : skeleton.joints) {
-    if (!j.uncertainty) continue;
-    const synth::JointUncertainty& u = *j.uncertainty;
-    std::string text = "uncertainty: " + j.name + ":";
-    if (j.type == synth::JointType::kRevolute) {
-      std::snprintf(line, sizeof line, " axis line ±%.3f mm", 1e3 * u.line_m);
-    } else {
-      std::snprintf(line, sizeof line, " centre ±%.3f mm", 1e3 * u.centre_m);
-    }
-    text += line;
-    const std::vector<std::string> hinges = j.joint().hingeNames();
-    for (std::size_t k = 0; k < u.axes_rad.size() && k < hinges.size(); ++k) {
-      std::snprintf(line, sizeof line, ", axis %s ±%.3f°", hinges[k].c_str(), kDeg * u.axes_rad[k]);
+    if (j.uncertainty) {
+      const synth::JointUncertainty& u = *j.uncertainty;
+      std::string text = "uncertainty: " + j.name + ":";
+      if (j.type == synth::JointType::kRevolute) {
+        std::snprintf(line, sizeof line, " axis line ±%.3f mm", 1e3 * u.line_m);
+      } else {
+        std::snprintf(line, sizeof line, " centre ±%.3f mm", 1e3 * u.centre_m);
+      }
       text += line;
+      const std::vector<std::string> hinges = j.joint().hingeNames();
+      for (std::size_t k = 0; k < u.axes_rad.size() && k < hinges.size(); ++k) {
+        std::snprintf(line, sizeof line, ", axis %s ±%.3f°", hinges[k].c_str(),
+                      kDeg * u.axes_rad[k]);
+        text += line;
+      }
+      log << text << "\n";
     }
-    log << text << "\n";
     for (const std::string& statement : j.observability) {
       log << "observability: " << j.name << ": " << statement << "\n";
     }

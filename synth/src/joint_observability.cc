@@ -33,7 +33,16 @@ std::vector<std::string> ObservabilityStatements(const JointSolution& solution,
   std::vector<std::string> out;
   const Joint& joint = solution.joint;
   const JointType type = joint.type;
-  if (type == JointType::kRigid) return out;
+  if (type == JointType::kRigid) {
+    const ErrorPair& turn = solution.errors.rotation_rad;
+    if (turn.rms > thresholds.rigid_motion_rad) {
+      out.push_back("rigid, yet its segments turn " + Degrees(turn.rms) + " rms (up to " +
+                    Degrees(turn.max) + ") against each other: every segment beyond it inherits " +
+                    "that error; fit it as a joint with a topology file such as {\"format\": " +
+                    "\"humsynth.topology/1\", \"joints\": {\"" + joint.name + "\": \"S\"}}");
+    }
+    return out;
+  }
   const JointUncertainty& u = solution.uncertainty;
 
   if (type == JointType::kRevolute) {

@@ -275,9 +275,9 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
         joint.observability.push_back("the solver stopped before converging: " +
                                       solution.report.message);
       }
-      for (std::string& statement : ObservabilityStatements(solution)) {
-        joint.observability.push_back(std::move(statement));
-      }
+    }
+    for (std::string& statement : ObservabilityStatements(solution)) {
+      joint.observability.push_back(std::move(statement));
     }
     skeleton.joints.push_back(std::move(joint));
     skeleton.segments.push_back({def.child, def.parent});

@@ -81,6 +81,36 @@ TEST(JointUncertainty, SkeletonCarriesTheNumbersAndStatements) {
   EXPECT_THAT(r.skeleton.find("wrist_l")->observability, ::testing::Contains(kRevoluteCentre));
 }
 
+TEST(JointUncertainty, RigidLumbarThatMovesSaysHowToLetItMove) {
+  // The generated performer's trunk is rigid: its lumbar says nothing. Twist the thorax by up to
+  // 12° about the vertical (8.5° rms, a trunk in gait) and the rigid lumbar says so, by name,
+  // with the topology that frees it; the statement's threshold is 3° rms.
+  PerformerOptions options;
+  options.motion = PerformerMotion::kWalk;
+  options.frames = 240;
+  SegmentFrames frames = GeneratePerformer(options).true_segments;
+  const auto lumbar_says = [](const SegmentFrames& f) {
+    return Joined(SynthesizeSkeleton(f).skeleton.find("lumbar")->observability);
+  };
+  EXPECT_EQ(lumbar_says(frames), "");
+  SegmentTrack& thorax = *std::find_if(frames.segments.begin(), frames.segments.end(),
+                                       [](const SegmentTrack& t) { return t.name == "thorax"; });
+  for (std::size_t i = 0; i < thorax.pose.size(); ++i) {
+    const double angle = 12.0 * kDeg * std::sin(2.0 * M_PI * static_cast<double>(i) / 120.0);
+    const Eigen::Vector3d origin = thorax.pose[i].translation();
+    const DualQuaterniond twist =
+        DualQuaterniond::FromTranslation(origin) *
+        DualQuaterniond::FromRotationTranslation(
+            Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ())),
+            Eigen::Vector3d::Zero()) *
+        DualQuaterniond::FromTranslation(-origin);
+    thorax.pose[i] = twist * thorax.pose[i];
+  }
+  const std::string said = lumbar_says(frames);
+  EXPECT_THAT(said, HasSubstr("rigid, yet its segments turn 8."));
+  EXPECT_THAT(said, HasSubstr("\"lumbar\": \"S\""));
+}
+
 TEST(JointUncertainty, SecondHingeThatBarelyMovesIsCalledOut) {
   // A walk whose samples are cut to those where knee_l_2 (the knee's axial rotation) stays within
   // ±1.5°: its axis and the T centre are then what the statements say.
