@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -146,6 +147,35 @@ namespace {
 
 // The fit itself, for a marker set whose two-marker segments were already completed (or could
 // not be); `messages` are what the completion said.
+// Faster than a body segment turns: the quickest human motions (a pitcher's shoulder, a kick)
+// reach some tens of rad/s for a moment; 50 rad/s between two frames is a frame that jumped.
+constexpr double kJumpRadPerSecond = 50.0;
+
+// Says when a segment's fitted frame turns faster than kJumpRadPerSecond between two tracked
+// frames: markers that fix its roll poorly (nearly on a line) or swap labels. Every joint on the
+// segment inherits the jump, and a simulation fed its finite differences would too.
+std::string JumpMessage(const SegmentTrack& track, const std::vector<std::string>& labels,
+                        const MarkerCapture& capture) {
+  if (!(capture.rate_hz > 0)) return "";
+  int count = 0, worst_frame = -1;
+  double worst = 0.0;
+  for (std::size_t f = 1; f < track.pose.size(); ++f) {
+    if (!track.tracked[f] || !track.tracked[f - 1]) continue;
+    const double turn = track.pose[f - 1].rotation().angularDistance(track.pose[f].rotation());
+    if (turn * capture.rate_hz <= kJumpRadPerSecond) continue;
+    ++count;
+    if (turn > worst) worst = turn, worst_frame = static_cast<int>(f);
+  }
+  if (count == 0) return "";
+  char numbers[160];
+  std::snprintf(numbers, sizeof numbers,
+                "its frame turns faster than %.0f rad/s between %d pair%s of frames, the "
+                "largest %.0f° into frame %d",
+                kJumpRadPerSecond, count, count == 1 ? "" : "s", worst * 180.0 / M_PI, worst_frame);
+  return track.name + ": " + numbers + ": its markers (" + Join(labels) +
+         ") fix its roll poorly or swap labels there, and the joints on it jump with it";
+}
+
 SegmentFrames FitClusters(const MarkerCapture& capture, const MarkerSet& set,
                           const SegmentFitOptions& options, std::vector<std::string> messages) {
   SegmentFrames out;
@@ -374,6 +404,9 @@ SegmentFrames FitClusters(const MarkerCapture& capture, const MarkerSet& set,
       track.reference_markers[k] = visible(reference, c.points[k])
                                        ? at(reference, c.points[k])
                                        : Eigen::Vector3d::Constant(kNaN);
+    }
+    if (std::string jumps = JumpMessage(track, c.labels, capture); !jumps.empty()) {
+      out.messages.push_back(std::move(jumps));
     }
     out.segments.push_back(std::move(track));
   }

@@ -15,6 +15,7 @@ namespace {
 
 using humsynth::testing::Sampler;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 // Noise-free rigid clusters are fitted exactly up to rounding: a few hundred operations on
 // coordinates of a few metres give ~1e-13 m; the issue asks for ~1e-9 m, which we hold with room.
@@ -193,6 +194,36 @@ TEST(FitSegmentFrames, SegmentsWithTooFewMarkersAreLeftOutWithAMessage) {
   EXPECT_THAT(all,
               HasSubstr("thigh_l: 1 of its markers in the file (thigh_l_1), at least 3 needed"));
   EXPECT_THAT(all, HasSubstr("foot_r: marker RTOE not in the file"));
+}
+
+TEST(FitSegmentFrames, AFrameThatJumpsIsNamedWithItsMarkers) {
+  // Noise-free walk: no segment turns anywhere near 50 rad/s, so nothing is said. Then, with the
+  // left forearm on 3 markers as the CMU set's upper arm is, two of them swap labels from frame
+  // 60 to 89, as a labelling slip does: the fitted frame flips into frame 60 and back into frame
+  // 90, and the message says so, naming the markers.
+  PerformerOptions options;
+  options.frames = 120;
+  options.motion = PerformerMotion::kWalk;
+  Performer p = GeneratePerformer(options);
+  MarkerSet set = p.marker_set;
+  std::vector<std::string> labels;
+  for (auto& [segment, names] : set.segments) {
+    if (segment != "forearm_l") continue;
+    names.resize(3);
+    labels = names;
+  }
+  const auto said = [&](const MarkerCapture& capture) {
+    std::string all;
+    for (const std::string& m : FitSegmentFrames(capture, set).messages) all += m + "\n";
+    return all;
+  };
+  EXPECT_THAT(said(p.markers), Not(HasSubstr("faster than")));
+  const int a = p.markers.markerIndex(labels[0]), b = p.markers.markerIndex(labels[1]);
+  for (int f = 60; f < 90; ++f) std::swap(p.markers.position(f, a), p.markers.position(f, b));
+  const std::string all = said(p.markers);
+  EXPECT_THAT(all, HasSubstr("forearm_l: its frame turns faster than 50 rad/s between 2 pairs"));
+  EXPECT_THAT(all, ::testing::ContainsRegex("into frame (60|90)"));
+  EXPECT_THAT(all, HasSubstr("(" + labels[0] + ", " + labels[1] + ", " + labels[2] + ")"));
 }
 
 // Plug-in Gait and CMU put two markers on the thigh; the hip centre completes the cluster.
