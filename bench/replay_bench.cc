@@ -10,10 +10,13 @@
 #include <humsynth/sim/replay.h>
 #include <humsynth/synth/performer.h>
 
+#include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "ratio_reporter.h"
 
@@ -106,6 +109,68 @@ void BM_ReplayDynamicFirstRun(benchmark::State& state) {
   SetCounters(state, s.steps);
 }
 BENCHMARK(BM_ReplayDynamicFirstRun)->Arg(240)->Arg(2400)->Unit(benchmark::kMillisecond);
+
+// The baseline with the replay's own inputs: the root pose and velocity, controls and root
+// wrench of every step, recorded from one replay, fed to bare mj_step. The body then moves as in
+// the replay, so MuJoCo does the same work; what the replay costs beyond it is interpolation,
+// feed-forward and error measurement. The two alternate within each iteration, timed on this
+// thread's CPU clock, because on a shared machine the load drifts between benchmarks run one
+// after the other; reported as the median of the per-iteration ratios.
+double ThreadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+void BM_OverheadAlternated(benchmark::State& state) {
+  const Setup& s = GetSetup(static_cast<int>(state.range(0)));
+  const mjModel* m = s.model.get();
+  sim::ReplayOptions options;
+  options.timestep_s = kStep;
+  options.feed_forward = sim::FeedForward::kInverseDynamics;
+  // Per step: root qpos (7), root qvel (6), ctrl (nu), root qfrc_applied (6).
+  const int root = sim::RequireId(*m, mjOBJ_JOINT, "root");
+  const int q = m->jnt_qposadr[root], v = m->jnt_dofadr[root];
+  const int width = 7 + 6 + m->nu + 6;
+  std::vector<mjtNum> inputs;
+  sim::ReplayOptions recording = options;
+  recording.before_step = [&](const mjModel& model, const mjData& d) {
+    inputs.insert(inputs.end(), d.qpos + q, d.qpos + q + 7);
+    inputs.insert(inputs.end(), d.qvel + v, d.qvel + v + 6);
+    inputs.insert(inputs.end(), d.ctrl, d.ctrl + model.nu);
+    inputs.insert(inputs.end(), d.qfrc_applied + v, d.qfrc_applied + v + 6);
+  };
+  s.replayer->Run(sim::ReplayMode::kDynamic, recording);
+  const long steps = static_cast<long>(inputs.size()) / width;
+  sim::DataPtr data = sim::MakeData(*m);
+  std::vector<double> ratios;
+  for (auto _ : state) {
+    const double t0 = ThreadSeconds();
+    mjData* d = data.get();
+    mj_resetData(m, d);
+    for (long i = 0; i < steps; ++i) {
+      const mjtNum* in = &inputs[static_cast<std::size_t>(i) * width];
+      std::copy_n(in, 7, d->qpos + q);
+      std::copy_n(in + 7, 6, d->qvel + v);
+      std::copy_n(in + 13, m->nu, d->ctrl);
+      std::copy_n(in + 13 + m->nu, 6, d->qfrc_applied + v);
+      mj_step(m, d);
+    }
+    benchmark::DoNotOptimize(d->qpos[0]);
+    const double t1 = ThreadSeconds();
+    sim::ReplayRun run = s.replayer->Run(sim::ReplayMode::kDynamic, options);
+    benchmark::DoNotOptimize(run.errors.data());
+    const double t2 = ThreadSeconds();
+    ratios.push_back((t2 - t1) / (t1 - t0));
+  }
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  state.counters["replay/bare"] = ratios[ratios.size() / 2];
+}
+BENCHMARK(BM_OverheadAlternated)
+    ->Arg(240)
+    ->Arg(2400)
+    ->Iterations(15)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_ReplayKinematic(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));

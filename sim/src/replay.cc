@@ -251,6 +251,7 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
       internal::ReadSitePoses(b, *d, now);
     }
     if (step < step_count) {
+      if (options.before_step) options.before_step(*m, *d);
       mj_step(m, d);
       ++run.steps;
       if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQVEL].number > 0 ||

@@ -63,6 +63,10 @@ struct ReplayOptions {
   /// hinge would exceed this, that hinge runs on its servo alone and the root without its wrench
   /// (which carries the jump's reaction), and the run's notes say at which times.
   double max_feed_forward_rad = 1.0;
+  /// Dynamic replay: called just before each mj_step with the state, controls and applied forces
+  /// it is about to step (to record a run, or to drive a baseline with exactly its inputs); may
+  /// be empty.
+  std::function<void(const mjModel&, const mjData&)> before_step;
   /// Called now and then with the fraction done, 0..1 (a progress line); may be empty.
   std::function<void(double)> progress;
 
