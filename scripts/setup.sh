@@ -27,6 +27,7 @@ packages=(
   libqhull-dev libgl-dev          # MuJoCo's CMake config refers to both
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libegl-dev libegl-mesa0 libgl1-mesa-dri liblodepng-dev  # headless pictures (EGL surfaceless)
 )
 
 missing=()

@@ -11,3 +11,7 @@ humsynth_add_library(sim
   PUBLIC_LIBS humsynth::mjcf_export mujoco::mujoco
   PRIVATE_LIBS nlohmann_json::nlohmann_json
 )
+
+# sim_render (render/): offscreen pictures, a target of its own so programs that never render do
+# not link GL.
+add_subdirectory(render)

@@ -80,3 +80,12 @@ humsynth_add_test(report_test
     report/xml_escape_test.cc
   LIBS humsynth::report tinyxml2::tinyxml2 GTest::gtest)
 target_include_directories(report_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Offscreen pictures (sim_render): real pixels from MuJoCo and Mesa; skipped, saying why, where no
+# GL context can be made. lodepng decodes the PNGs back.
+humsynth_add_test(sim_render_test
+  SOURCES
+    sim/image_test.cc
+    sim/motion_pictures_test.cc
+    sim/offscreen_renderer_test.cc
+  LIBS humsynth::sim_render humsynth_test_support humsynth_lodepng)
