@@ -9,6 +9,7 @@
 
 #include "generate_command.h"
 #include "inspect_command.h"
+#include "render_command.h"
 #include "replay_command.h"
 #include "self_check.h"
 #include "synth_command.h"
@@ -156,6 +157,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "velocity", "inverse"}))
       ->capture_default_str();
 
+  humsynth::app::RenderCommandOptions render;
+  CLI::App* render_cmd = humsynth::app::AddRenderCommand(app, render);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -178,6 +182,10 @@ int main(int argc, char** argv) {
     if (replay_cmd->parsed()) {
       replay.progress = isatty(STDERR_FILENO) != 0;
       humsynth::app::RunReplay(replay, std::cout, std::cerr);
+      return 0;
+    }
+    if (render_cmd->parsed()) {
+      humsynth::app::RunRender(render, std::cout, std::cerr);
       return 0;
     }
     if (generate_cmd->parsed()) {

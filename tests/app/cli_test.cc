@@ -206,4 +206,36 @@ TEST(Cli, ReplayWithoutItsFilesOrWithBadOptionsExitsWithTwo) {
   ExpectBadInput("replay " + dir + " --timestep -0.001", "--timestep");
 }
 
+TEST(Cli, RenderIsHiddenAndSaysWhatIsMissing) {
+  EXPECT_THAT(RunHumsynth("--help").output, ::testing::Not(HasSubstr("render")));
+  const std::string dir = TempDir("render_bad");
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  ExpectBadInput("render " + dir, dir + "/avatar.xml");
+  ExpectBadInput("render " + dir + " --moments -1", "moments: -1");
+}
+
+TEST(Cli, RenderWritesThePicturesOfARun) {
+#if defined(__SANITIZE_ADDRESS__)
+  // Mesa's DRI driver leaks at exit, which LeakSanitizer turns into a failing exit status
+  // (tests/sim/render_support.h); the pictures are checked in the release build.
+  GTEST_SKIP() << "draws with Mesa, whose DRI driver leaks at exit under LeakSanitizer";
+#endif
+  const std::string dir = TempDir("render");
+  ASSERT_EQ(RunHumsynth("generate --motion walk --frames 40 -o " + dir + "/in").status, 0);
+  ASSERT_EQ(RunHumsynth("synth " + dir + "/in/capture.c3d -o " + dir + "/out").status, 0);
+  const CommandResult run = RunHumsynth("render " + dir + "/out -o " + dir +
+                                        "/pics --moments 2 --strip 3 --width 160 --height 120");
+  if (run.status == 1 && run.output.find("no pictures") != std::string::npos)
+    GTEST_SKIP() << "no offscreen GL on this machine: " << run.output;
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr(dir + "/pics/moment_2.png (160x120): t = "));
+  // Strip frames are 5/16 x 5/8 of the moments: 50x75, three side by side.
+  EXPECT_THAT(run.output, HasSubstr(dir + "/pics/strip.png (150x75): 3 frames"));
+  for (const char* name : {"moment_1.png", "moment_2.png", "strip.png"}) {
+    // Every PNG starts with the bytes 0x89 'P' 'N' 'G'.
+    EXPECT_EQ(std::system(("head -c 4 " + dir + "/pics/" + name + " | grep -q PNG").c_str()), 0)
+        << name;
+  }
+}
+
 }  // namespace
