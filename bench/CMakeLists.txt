@@ -28,3 +28,5 @@ humsynth_set_warnings(paper_study)
 add_executable(reference_noise_study reference_noise_study.cc)
 target_link_libraries(reference_noise_study PRIVATE humsynth::synth)
 humsynth_set_warnings(reference_noise_study)
+
+humsynth_add_benchmark(render_bench SOURCES render_bench.cc LIBS humsynth::sim_render)

@@ -136,6 +136,7 @@ RendererOrError OffscreenRenderer::Create(const mjModel& model, const RenderOpti
   if (!options.shadows) m->vis.quality.shadowsize = 256;
   mjv_makeScene(m, &state->scene, m->ngeom + 4 * m->nsite + 1000 + options.max_overlays);
   state->scene.flags[mjRND_SHADOW] = options.shadows ? 1 : 0;
+  state->scene.flags[mjRND_REFLECTION] = options.reflections ? 1 : 0;
   try {
     mjr_makeContext(m, &state->context, mjFONTSCALE_100);
     mjr_setBuffer(mjFB_OFFSCREEN, &state->context);

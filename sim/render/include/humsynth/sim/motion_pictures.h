@@ -25,8 +25,8 @@ struct PictureOptions {
   int strip_frame_height = 300;
   /// Each captured segment frame is drawn as an RGB triad (x red, y green, z blue) of this length
   /// and thickness, with a yellow sphere at its origin.
-  double triad_length_m = 0.12;
-  double triad_radius_m = 0.006;
+  double triad_length_m = 0.15;
+  double triad_radius_m = 0.008;
   /// The avatar's opacity (the model's non-world geoms), so triads inside the body stay visible.
   float avatar_alpha = 0.45f;
 

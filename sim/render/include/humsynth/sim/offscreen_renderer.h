@@ -9,6 +9,7 @@
 /// Render; use one renderer from one thread at a time.
 
 #include <humsynth/sim/image.h>
+#include <humsynth/sim/mujoco_model.h>
 #include <humsynth/synth/dual_quaternion.h>
 #include <mujoco/mujoco.h>
 
@@ -31,9 +32,11 @@ struct RenderOptions {
   double azimuth_deg = 150.0;    ///< about world Z, MuJoCo's convention (0: looking along +X)
   double elevation_deg = -20.0;  ///< negative looks down
   double distance_m = 3.5;
-  /// Shadows and multisampling cost 5x the time a frame under llvmpipe (MUJOCO_NOTES.md), so both
-  /// are off unless asked for.
+  /// Shadows and multisampling cost 5x the time a frame under llvmpipe (MUJOCO_NOTES.md), and a
+  /// reflective floor (the run folder's scene.xml has one) draws the scene twice: 53 ms a frame
+  /// instead of 19 ms here (bench/render_bench). All three are off unless asked for.
   bool shadows = false;
+  bool reflections = false;
   int msaa_samples = 0;     ///< 0, or the MSAA sample count of the offscreen buffer
   int max_overlays = 4000;  ///< room kept in the scene for overlays
 
