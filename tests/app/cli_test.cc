@@ -215,11 +215,6 @@ TEST(Cli, RenderIsHiddenAndSaysWhatIsMissing) {
 }
 
 TEST(Cli, RenderWritesThePicturesOfARun) {
-#if defined(__SANITIZE_ADDRESS__)
-  // Mesa's DRI driver leaks at exit, which LeakSanitizer turns into a failing exit status
-  // (tests/sim/render_support.h); the pictures are checked in the release build.
-  GTEST_SKIP() << "draws with Mesa, whose DRI driver leaks at exit under LeakSanitizer";
-#endif
   const std::string dir = TempDir("render");
   ASSERT_EQ(RunHumsynth("generate --motion walk --frames 40 -o " + dir + "/in").status, 0);
   ASSERT_EQ(RunHumsynth("synth " + dir + "/in/capture.c3d -o " + dir + "/out").status, 0);

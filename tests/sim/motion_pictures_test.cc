@@ -55,7 +55,6 @@ TEST(EvenlySpacedFrames, IncludesBothEndsWithoutRepeats) {
 }
 
 TEST_F(MotionPicturesTest, RendersTheMomentsAndTheStrip) {
-  HUMSYNTH_SKIP_GL_UNDER_SANITIZERS();
   const MotionPictures pictures =
       RenderMotionPictures(*model_, performer_.truth_trajectory, performer_.true_segments, Small());
   if (!pictures.rendered) GTEST_SKIP() << "no offscreen GL on this machine: " << pictures.message;
@@ -85,7 +84,6 @@ TEST_F(MotionPicturesTest, RendersTheMomentsAndTheStrip) {
 }
 
 TEST_F(MotionPicturesTest, TheAvatarIsInTheMiddleOfThePicture) {
-  HUMSYNTH_SKIP_GL_UNDER_SANITIZERS();
   // The same moment with the avatar's geoms fully transparent: what differs is the avatar, and
   // the track camera must put it in the middle half of the picture.
   PictureOptions options = Small();

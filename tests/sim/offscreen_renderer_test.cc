@@ -58,7 +58,6 @@ class OffscreenRendererTest : public MujocoTest {
 const std::array<float, 4> kRed = {1.0f, 0.0f, 0.0f, 1.0f};
 
 TEST_F(OffscreenRendererTest, PictureHasTheRequestedSizeAndMoreThanOneColour) {
-  HUMSYNTH_SKIP_GL_UNDER_SANITIZERS();
   RendererOrError made = OffscreenRenderer::Create(*model_, Small());
   HUMSYNTH_REQUIRE_RENDERER(made);
   const Image image = made.renderer->Render(*data_);
@@ -76,7 +75,6 @@ TEST_F(OffscreenRendererTest, PictureHasTheRequestedSizeAndMoreThanOneColour) {
 }
 
 TEST_F(OffscreenRendererTest, RedOverlayLandsWhereTheCameraProjectsIt) {
-  HUMSYNTH_SKIP_GL_UNDER_SANITIZERS();
   RenderOptions options = Small();
   options.camera = "above";
   RendererOrError made = OffscreenRenderer::Create(*model_, options);
@@ -113,7 +111,6 @@ TEST_F(OffscreenRendererTest, RedOverlayLandsWhereTheCameraProjectsIt) {
 }
 
 TEST_F(OffscreenRendererTest, FreeCameraLooksAtTheBodyAndTriadsAreDrawn) {
-  HUMSYNTH_SKIP_GL_UNDER_SANITIZERS();
   RendererOrError made = OffscreenRenderer::Create(*model_, Small());
   HUMSYNTH_REQUIRE_RENDERER(made);
   // Move the body: the camera follows it, so a triad at the body's origin is at the centre.
@@ -132,7 +129,6 @@ TEST_F(OffscreenRendererTest, FreeCameraLooksAtTheBodyAndTriadsAreDrawn) {
 }
 
 TEST_F(OffscreenRendererTest, TwoRenderersLiveSideBySide) {
-  HUMSYNTH_SKIP_GL_UNDER_SANITIZERS();
   RendererOrError first = OffscreenRenderer::Create(*model_, Small());
   HUMSYNTH_REQUIRE_RENDERER(first);
   const Image before = first.renderer->Render(*data_);
@@ -149,7 +145,6 @@ TEST_F(OffscreenRendererTest, TwoRenderersLiveSideBySide) {
 }
 
 TEST_F(OffscreenRendererTest, TooManyOverlaysAreBadInput) {
-  HUMSYNTH_SKIP_GL_UNDER_SANITIZERS();
   RenderOptions options = Small();
   options.max_overlays = 2;
   RendererOrError made = OffscreenRenderer::Create(*model_, options);

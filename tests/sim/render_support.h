@@ -1,24 +1,13 @@
 #pragma once
 
-// What the rendering tests share: a skip when no GL context can be had (or under the sanitizers),
-// and a count of clearly red pixels.
+// What the rendering tests share: a skip when no GL context can be had, and a count of clearly
+// red pixels. The tests that draw run under the asan preset too: LeakSanitizer stays quiet because
+// the EGL display is never terminated (egl_context.cc), so Mesa's allocations stay reachable.
 
 #include <gtest/gtest.h>
 #include <humsynth/sim/image.h>
 
 #include <cstdlib>
-
-// Mesa's llvmpipe, loaded by EGL, leaks about a hundred bytes from inside its DRI driver (which is
-// unloaded at exit, so LeakSanitizer cannot even name the frames), and the asan preset runs with
-// detect_leaks=1: the tests that draw run in the release build only. The ones that need no GL
-// context (options, bad input, PNG, strips) run under the sanitizers too.
-#if defined(__SANITIZE_ADDRESS__)
-#define HUMSYNTH_SKIP_GL_UNDER_SANITIZERS()                                                    \
-  GTEST_SKIP() << "draws with Mesa, whose DRI driver leaks at exit under LeakSanitizer; runs " \
-                  "in the release build"
-#else
-#define HUMSYNTH_SKIP_GL_UNDER_SANITIZERS() static_cast<void>(0)
-#endif
 
 // `made` is a RendererOrError: skips the test, saying why, when there is no renderer.
 #define HUMSYNTH_REQUIRE_RENDERER(made)                                               \

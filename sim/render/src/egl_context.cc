@@ -19,7 +19,8 @@ std::string EglErrorText(const char* step) {
 
 // The surfaceless display, initialised once per process and never terminated: Mesa hands the
 // same EGLDisplay to every caller, so one renderer's eglTerminate would pull it from under the
-// others. Null with `error` set when the platform is missing.
+// others. (It also keeps LeakSanitizer quiet: a terminated display leaves blocks Mesa's unloaded
+// driver allocated.) Null with `error` set when the platform is missing.
 EGLDisplay SurfacelessDisplay(std::string& error) {
   static std::once_flag once;
   static EGLDisplay display = EGL_NO_DISPLAY;
