@@ -231,6 +231,13 @@ TEST(Cli, RenderWritesThePicturesOfARun) {
     EXPECT_EQ(std::system(("head -c 4 " + dir + "/pics/" + name + " | grep -q PNG").c_str()), 0)
         << name;
   }
+  // With no EGL vendor to load (as on a machine without Mesa's EGL), a clear failure, no crash.
+  setenv("__EGL_VENDOR_LIBRARY_FILENAMES", (dir + "/no_such_vendor.json").c_str(), 1);
+  const CommandResult without_gl = RunHumsynth("render " + dir + "/out -o " + dir + "/pics2");
+  unsetenv("__EGL_VENDOR_LIBRARY_FILENAMES");
+  EXPECT_EQ(without_gl.status, 1) << without_gl.output;
+  EXPECT_THAT(without_gl.output, HasSubstr("no pictures: no offscreen OpenGL"));
+  EXPECT_THAT(without_gl.output, HasSubstr("libegl-mesa0"));
 }
 
 }  // namespace
