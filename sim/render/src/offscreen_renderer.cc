@@ -3,6 +3,7 @@
 #include <humsynth/synth/input_error.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -134,6 +135,7 @@ RendererOrError OffscreenRenderer::Create(const mjModel& model, const RenderOpti
   m->vis.quality.offsamples = options.msaa_samples;
   // Without shadows the shadow map is never drawn; the scene's 4096² would still be allocated.
   if (!options.shadows) m->vis.quality.shadowsize = 256;
+  // Room for the model's geoms, its sites and MuJoCo's decor (generously), then the overlays.
   mjv_makeScene(m, &state->scene, m->ngeom + 4 * m->nsite + 1000 + options.max_overlays);
   state->scene.flags[mjRND_SHADOW] = options.shadows ? 1 : 0;
   state->scene.flags[mjRND_REFLECTION] = options.reflections ? 1 : 0;
