@@ -206,4 +206,38 @@ TEST(Cli, ReplayWithoutItsFilesOrWithBadOptionsExitsWithTwo) {
   ExpectBadInput("replay " + dir + " --timestep -0.001", "--timestep");
 }
 
+TEST(Cli, RenderIsHiddenAndSaysWhatIsMissing) {
+  EXPECT_THAT(RunHumsynth("--help").output, ::testing::Not(HasSubstr("render")));
+  const std::string dir = TempDir("render_bad");
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  ExpectBadInput("render " + dir, dir + "/avatar.xml");
+  ExpectBadInput("render " + dir + " --moments -1", "moments: -1");
+}
+
+TEST(Cli, RenderWritesThePicturesOfARun) {
+  const std::string dir = TempDir("render");
+  ASSERT_EQ(RunHumsynth("generate --motion walk --frames 40 -o " + dir + "/in").status, 0);
+  ASSERT_EQ(RunHumsynth("synth " + dir + "/in/capture.c3d -o " + dir + "/out").status, 0);
+  const CommandResult run = RunHumsynth("render " + dir + "/out -o " + dir +
+                                        "/pics --moments 2 --strip 3 --width 160 --height 120");
+  if (run.status == 1 && run.output.find("no pictures") != std::string::npos)
+    GTEST_SKIP() << "no offscreen GL on this machine: " << run.output;
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr(dir + "/pics/moment_2.png (160x120): t = "));
+  // Strip frames are 5/16 x 5/8 of the moments: 50x75, three side by side.
+  EXPECT_THAT(run.output, HasSubstr(dir + "/pics/strip.png (150x75): 3 frames"));
+  for (const char* name : {"moment_1.png", "moment_2.png", "strip.png"}) {
+    // Every PNG starts with the bytes 0x89 'P' 'N' 'G'.
+    EXPECT_EQ(std::system(("head -c 4 " + dir + "/pics/" + name + " | grep -q PNG").c_str()), 0)
+        << name;
+  }
+  // With no EGL vendor to load (as on a machine without Mesa's EGL), a clear failure, no crash.
+  setenv("__EGL_VENDOR_LIBRARY_FILENAMES", (dir + "/no_such_vendor.json").c_str(), 1);
+  const CommandResult without_gl = RunHumsynth("render " + dir + "/out -o " + dir + "/pics2");
+  unsetenv("__EGL_VENDOR_LIBRARY_FILENAMES");
+  EXPECT_EQ(without_gl.status, 1) << without_gl.output;
+  EXPECT_THAT(without_gl.output, HasSubstr("no pictures: no offscreen OpenGL"));
+  EXPECT_THAT(without_gl.output, HasSubstr("libegl-mesa0"));
+}
+
 }  // namespace
