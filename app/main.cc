@@ -6,10 +6,17 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <set>
+#include <string>
+#include <vector>
 
+#include "batch_command.h"
+#include "command_options.h"
+#include "demo_command.h"
 #include "generate_command.h"
 #include "inspect_command.h"
 #include "replay_command.h"
+#include "run_command.h"
 #include "self_check.h"
 #include "synth_command.h"
 
@@ -22,6 +29,35 @@ namespace {
 // Exit statuses (DESIGN.md): 0 success, 2 bad input or usage, 1 anything else.
 constexpr int kBadInput = 2;
 constexpr int kFailure = 1;
+
+constexpr const char* kExitCodes =
+    "exit status: 0 success, 2 bad input or usage (the message names the file and the place), "
+    "1 anything else";
+
+// Options batch hands to every child `run` as given: synth's and replay's, except --markerset
+// and --up, which a capture may set for itself.
+std::vector<std::string> PassThrough(const CLI::App& command, const std::set<std::string>& names) {
+  std::vector<std::string> arguments;
+  for (const CLI::Option* option : command.get_options()) {
+    const std::string name = option->get_name();
+    if (!names.count(name) || option->count() == 0) continue;
+    if (option->get_type_size_max() == 0) {  // a flag
+      arguments.push_back(name);
+      continue;
+    }
+    for (const std::string& value : option->results()) {
+      arguments.push_back(name);
+      arguments.push_back(value);
+    }
+  }
+  return arguments;
+}
+
+std::set<std::string> OptionNames(const CLI::App& command) {
+  std::set<std::string> names;
+  for (const CLI::Option* option : command.get_options()) names.insert(option->get_name());
+  return names;
+}
 
 }  // namespace
 
@@ -77,51 +113,7 @@ int main(int argc, char** argv) {
   CLI::App* synth_cmd = app.add_subcommand(
       "synth", "synthesize the skeleton and joint trajectories of a capture (the paper's method)");
   synth_cmd->add_option("capture", synth.capture.capture, "a .c3d, .trc or .bvh file")->required();
-  synth_cmd->add_option("--markerset", synth.capture.markerset,
-                        "plug-in-gait, cmu, another built-in name or a humsynth.markerset/1 file "
-                        "(default: markerset.json beside the capture, else automatic)");
-  synth_cmd->add_option("--bvh-map", synth.capture.bvh_map,
-                        "for BVH: a humsynth.bvhmap/1 file (default: the CMU joint names)");
-  synth_cmd
-      ->add_option("--up", synth.capture.up,
-                   "the capture's up axis (default: z for C3D, y "
-                   "for TRC and BVH)")
-      ->check(CLI::IsMember({"x", "y", "z"}));
-  synth_cmd
-      ->add_option("--reference-frame", reference_frame,
-                   "the reference configuration (default: the first frame in which every "
-                   "segment is tracked)")
-      ->check(CLI::NonNegativeNumber);
-  synth_cmd->add_option("--topology", synth.topology,
-                        "a humsynth.topology/1 file setting joint types (R, T, S, rigid)");
-  synth_cmd
-      ->add_option("--translation-scale", synth.joint.translation_scale_m,
-                   "weigh the translation part of the error by 1/L metres (0: the paper's "
-                   "metric)")
-      ->capture_default_str();
-  synth_cmd->add_option("--loss", synth.joint.loss, "none, huber or cauchy")->capture_default_str();
-  synth_cmd->add_option("--loss-scale", synth.joint.loss_scale, "where the robust loss starts")
-      ->capture_default_str();
-  synth_cmd
-      ->add_option("--frames-used", synth.frame_selection,
-                   "frames the structure is fitted to: all, even or informative "
-                   "(with --max-frames)")
-      ->capture_default_str();
-  synth_cmd
-      ->add_option("--max-frames", synth.max_frames,
-                   "with --frames-used even|informative: how many")
-      ->capture_default_str();
-  synth_cmd
-      ->add_option("--repeats", synth.repeats,
-                   "the paper's repeated synthesis: average over N interleaved subsets")
-      ->capture_default_str();
-  synth_cmd->add_flag("--compare-topologies", synth.compare_topologies,
-                      "also fit every tracked joint as rigid, R, T and S and compare their errors "
-                      "(topologies.json)");
-  synth_cmd
-      ->add_option("--mass", synth.avatar.mass_kg,
-                   "the performer's body mass, kg: the avatar's segment masses (de Leva 1996)")
-      ->capture_default_str();
+  humsynth::app::AddSynthOptions(*synth_cmd, synth, reference_frame);
   synth_cmd->add_option("-o,--output", synth.output, "output folder")->required();
 
   humsynth::app::ReplayCommandOptions replay;
@@ -132,29 +124,99 @@ int main(int argc, char** argv) {
   replay_cmd
       ->add_option("dir", replay.dir, "a folder with avatar.xml, trajectory.csv, segments.csv")
       ->required();
-  replay_cmd
-      ->add_option("--root", replay.root,
-                   "fixed: pelvis held, poses compared in its frame; driven: pelvis follows the "
-                   "captured root")
-      ->check(CLI::IsMember({"fixed", "driven"}))
+  humsynth::app::AddReplayOptions(*replay_cmd, replay);
+
+  humsynth::app::RunOptions run;
+  int run_reference_frame = -1;
+  bool run_quiet = false;
+  CLI::App* run_cmd = app.add_subcommand(
+      "run",
+      "the whole pipeline on one capture: segment frames, synthesis, avatar, kinematic and "
+      "dynamic replay, report.html");
+  run_cmd->add_option("capture", run.synth.capture.capture, "a .c3d, .trc, .bvh or .amc file")
+      ->required();
+  run_cmd
+      ->add_option("-o,--output", run.output,
+                   "output folder; it appears whole when the run succeeds, never half-written")
+      ->required();
+  run_cmd->add_flag("--force", run.force, "replace the output folder if it exists");
+  run_cmd->add_flag("--quiet", run_quiet,
+                    "no progress lines (none either when stderr is no "
+                    "terminal)");
+  humsynth::app::AddSynthOptions(*run_cmd, run.synth, run_reference_frame);
+  humsynth::app::AddReplayOptions(*run_cmd, run.replay);
+  run_cmd->footer(
+      "writes skeleton.json, trajectory.csv, segments.csv, avatar.xml, scene.xml, tracking.csv, "
+      "tracking.json, run.json, run.log and report.html into the output folder, then prints a "
+      "summary per chain. Open report.html in a browser; mujoco-simulate DIR/scene.xml shows the "
+      "avatar.\n" +
+      std::string(kExitCodes));
+
+  humsynth::app::DemoOptions demo;
+  demo.run.output = "build/demo";
+  std::string demo_motion = "walk";
+  bool demo_quiet = false;
+  CLI::App* demo_cmd = app.add_subcommand(
+      "demo",
+      "generate a synthetic performer and run the whole pipeline on it (the README's "
+      "main job)");
+  demo_cmd
+      ->add_option("-o,--output", demo.run.output,
+                   "output folder (replaced if it exists): report.html, the avatar, and the "
+                   "performer in performer/")
       ->capture_default_str();
-  replay_cmd
-      ->add_option("--mode", replay.mode,
-                   "kinematic: set the angles, kinematics only; dynamic: step the physics under "
-                   "position control; both")
-      ->check(CLI::IsMember({"kinematic", "dynamic", "both"}))
+  demo_cmd->add_option("--motion", demo_motion, "walk, arms, legs, wander, dance or rom")
       ->capture_default_str();
-  replay_cmd->add_option("--gravity", replay.gravity, "on or off")
-      ->check(CLI::IsMember({"on", "off"}))
+  demo_cmd->add_option("--frames", demo.performer.frames, "number of frames")
       ->capture_default_str();
-  replay_cmd->add_option("--timestep", replay.timestep_s,
-                         "simulation step, s (default: the avatar's own)");
-  replay_cmd
-      ->add_option("--feed-forward", replay.feed_forward,
-                   "what the servos get besides the target angle: none, velocity (damping "
-                   "compensation) or inverse (also the inverse-dynamics torques)")
-      ->check(CLI::IsMember({"none", "velocity", "inverse"}))
+  demo_cmd->add_option("--seed", demo.performer.seed, "random seed: same seed, same performer")
       ->capture_default_str();
+  demo_cmd->add_flag("--quiet", demo_quiet, "no progress lines");
+  demo_cmd->footer(kExitCodes);
+
+  humsynth::app::BatchOptions batch;
+  humsynth::app::SynthOptions batch_synth;
+  humsynth::app::ReplayCommandOptions batch_replay;
+  int batch_reference_frame = -1;
+  bool batch_quiet = false;
+  CLI::App* batch_cmd = app.add_subcommand(
+      "batch",
+      "run many captures, each in its own child process and folder, with a summary "
+      "table and an index page");
+  batch_cmd->add_option("captures", batch.captures,
+                        "capture files, each optionally followed by :markerset=NAME|FILE and/or "
+                        ":up=x|y|z, e.g. trial.c3d:markerset=qualisys-gait");
+  batch_cmd->add_option("--list", batch.list,
+                        "a file of captures, one per line in the same form ('#' starts a "
+                        "comment; relative paths are relative to the file)");
+  batch_cmd
+      ->add_option("-o,--output", batch.output,
+                   "output folder: DIR/<name>/ per capture, "
+                   "DIR/summary.csv, DIR/index.html, DIR/logs/")
+      ->required();
+  batch_cmd->add_option("--jobs", batch.jobs, "captures run at once (child processes)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  batch_cmd->add_option("--shard", batch.shard,
+                        "I/N: run only the captures whose position in the list (counted from 0) "
+                        "modulo N is I, with I counted from 0: for Slurm, --shard "
+                        "$SLURM_ARRAY_TASK_ID/N with --array=0-(N-1)");
+  batch_cmd->add_flag("--quiet", batch_quiet, "no progress lines");
+  const std::set<std::string> before_stage_options = OptionNames(*batch_cmd);
+  humsynth::app::AddSynthOptions(*batch_cmd, batch_synth, batch_reference_frame);
+  humsynth::app::AddReplayOptions(*batch_cmd, batch_replay);
+  std::set<std::string> stage_options;
+  for (const std::string& name : OptionNames(*batch_cmd)) {
+    if (!before_stage_options.count(name) && name != "--markerset" && name != "--up") {
+      stage_options.insert(name);
+    }
+  }
+  batch_cmd->footer(
+      "every capture runs as `humsynth run CAPTURE -o DIR/<name> --quiet` with the synth and "
+      "replay options given here, so a crash or a bad capture never stops the rest; a capture "
+      "whose folder is complete (DIR/<name>/run.json) is skipped when the batch is run again. "
+      "Exit status: 0 every capture of this shard has a report, 1 some failed (each reason is in "
+      "summary.csv and DIR/logs/), 2 bad usage.");
 
   try {
     app.parse(argc, argv);
@@ -179,6 +241,26 @@ int main(int argc, char** argv) {
       replay.progress = isatty(STDERR_FILENO) != 0;
       humsynth::app::RunReplay(replay, std::cout, std::cerr);
       return 0;
+    }
+    const bool terminal = isatty(STDERR_FILENO) != 0;
+    if (run_cmd->parsed()) {
+      if (run_reference_frame >= 0) run.synth.capture.reference_frame = run_reference_frame;
+      run.progress = terminal && !run_quiet;
+      humsynth::app::RunCapture(run, std::cout, std::cerr);
+      return 0;
+    }
+    if (demo_cmd->parsed()) {
+      demo.performer.motion = humsynth::synth::ParsePerformerMotion(demo_motion, "--motion");
+      demo.run.progress = terminal && !demo_quiet;
+      humsynth::app::RunDemo(demo, std::cout, std::cerr);
+      return 0;
+    }
+    if (batch_cmd->parsed()) {
+      batch.markerset = batch_synth.capture.markerset;
+      batch.up = batch_synth.capture.up;
+      batch.run_arguments = PassThrough(*batch_cmd, stage_options);
+      batch.progress = terminal && !batch_quiet;
+      return humsynth::app::RunBatch(batch, std::cout, std::cerr);
     }
     if (generate_cmd->parsed()) {
       generate.motion = humsynth::synth::ParsePerformerMotion(motion, "--motion");

@@ -51,7 +51,8 @@ void LogRun(const sim::ReplayRun& run, std::ostream& log) {
 
 }  // namespace
 
-void RunReplay(const ReplayCommandOptions& options, std::ostream& out, std::ostream& log) {
+std::vector<sim::ReplayRun> ReplayDir(const ReplayCommandOptions& options, std::ostream& out,
+                                      std::ostream& log) {
   sim::ReplayOptions replay;
   replay.root = sim::ParseRootMode(options.root, "--root");
   if (options.gravity != "on" && options.gravity != "off") {
@@ -80,24 +81,29 @@ void RunReplay(const ReplayCommandOptions& options, std::ostream& out, std::ostr
 
   std::vector<sim::ReplayRun> runs;
   for (sim::ReplayMode mode : modes) {
+    std::ostream& progress = options.progress_out ? *options.progress_out : log;
     if (options.progress) {
       const std::string name = sim::ReplayModeName(mode);
-      replay.progress = [&log, name](double fraction) {
+      replay.progress = [&progress, name](double fraction) {
         char line[64];
         std::snprintf(line, sizeof line, "\rreplay %s: %3.0f%%", name.c_str(), 100 * fraction);
-        log << line << std::flush;
+        progress << line << std::flush;
       };
     }
     const auto start = std::chrono::steady_clock::now();
     runs.push_back(replayer.Run(mode, replay));
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (options.progress) log << "\r                         \r" << std::flush;
+    if (options.progress) progress << "\r                         \r" << std::flush;
     LogRun(runs.back(), log);
     PrintRun(runs.back(), seconds, out);
   }
   sim::WriteTrackingFiles(options.dir, runs);
   out << "wrote " << options.dir << "/{tracking.csv,tracking.json}\n";
+  return runs;
+}
+
+void ThrowIfDiverged(const std::vector<sim::ReplayRun>& runs) {
   for (const sim::ReplayRun& run : runs) {
     if (run.divergence.diverged) {
       // The report is written; the status still tells a script the replay did not hold.
@@ -105,6 +111,10 @@ void RunReplay(const ReplayCommandOptions& options, std::ostream& out, std::ostr
                                " replay diverged (see tracking.json's divergence)");
     }
   }
+}
+
+void RunReplay(const ReplayCommandOptions& options, std::ostream& out, std::ostream& log) {
+  ThrowIfDiverged(ReplayDir(options, out, log));
 }
 
 }  // namespace humsynth::app

@@ -50,10 +50,44 @@ void LogObservability(const synth::Skeleton& skeleton, std::ostream& log) {
   }
 }
 
+std::string Format(const char* format, double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
+// The marker file's own facts: what `humsynth inspect` says first.
+void AddMarkerFacts(const synth::MarkerCapture& capture, const synth::MarkerSet& set,
+                    CaptureFacts& facts) {
+  int markers = 0;
+  long long samples = 0;
+  long long missing = 0;
+  for (int p = 0; p < capture.pointCount(); ++p) {
+    if (capture.types[p] != synth::PointType::kMarker) continue;
+    ++markers;
+    for (int f = 0; f < capture.frameCount(); ++f) {
+      ++samples;
+      if (!capture.visible(f, p)) ++missing;
+    }
+  }
+  facts.rows.emplace_back("format", capture.format);
+  facts.rows.emplace_back("markers", std::to_string(markers));
+  facts.rows.emplace_back("missing samples",
+                          Format("%.1f %%", samples ? 100.0 * missing / samples : 0.0));
+  facts.rows.emplace_back("file units", capture.units);
+  facts.rows.emplace_back("first frame number", std::to_string(capture.first_frame));
+  facts.rows.emplace_back("marker set", set.name);
+}
+
 }  // namespace
 
-synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostream& log) {
+synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostream& log,
+                                       CaptureFacts* facts) {
   synth::SegmentFrames frames;
+  CaptureFacts local_facts;
+  CaptureFacts& f = facts ? *facts : local_facts;
+  f.rows.emplace_back("file",
+                      options.display_path.empty() ? options.capture : options.display_path);
   const std::string extension = Extension(options.capture);
   if (extension == ".amc") {
     const synth::AsfSkeleton skeleton = synth::ReadAsf(synth::FindAsfFor(options.capture));
@@ -61,6 +95,8 @@ synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostre
     for (const std::string& note : skeleton.notes) log << "note: " << note << "\n";
     for (const std::string& note : motion.notes) log << "note: " << note << "\n";
     log << "skeleton: " << skeleton.path << "\n";
+    f.rows.emplace_back("format", "ASF/AMC (bones taken as segment frames)");
+    f.rows.emplace_back("skeleton file", skeleton.path);
     frames =
         synth::SegmentFramesFromAsfAmc(skeleton, motion, options.up.empty() ? 'y' : options.up[0],
                                        options.reference_frame.value_or(0));
@@ -69,6 +105,8 @@ synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostre
     for (const std::string& note : motion.notes) log << "note: " << note << "\n";
     const synth::BvhMapping mapping =
         options.bvh_map.empty() ? synth::CmuBvhMapping() : synth::ReadBvhMapping(options.bvh_map);
+    f.rows.emplace_back("format", "BVH (joints taken as segment frames)");
+    f.rows.emplace_back("BVH joints", std::to_string(motion.joints.size()));
     const int reference = options.reference_frame.value_or(0);
     if (reference < 0 || reference >= motion.frame_count) {
       throw InputError(options.capture + ": --reference-frame " + std::to_string(reference) +
@@ -82,25 +120,37 @@ synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostre
     for (const std::string& note : capture.notes) log << "note: " << note << "\n";
     const synth::MarkerSet set = synth::ChooseMarkerSet(options.markerset, capture);
     log << "marker set: " << set.name << "\n";
+    AddMarkerFacts(capture, set, f);
     synth::SegmentFitOptions fit;
     if (!options.up.empty()) fit.up = options.up[0];
     fit.reference_frame = options.reference_frame;
     frames = synth::FitSegmentFrames(capture, set, fit);
   }
   for (const std::string& message : frames.messages) log << "segments: " << message << "\n";
+  f.rows.emplace_back("frames", std::to_string(frames.frame_count));
+  f.rows.emplace_back("rate", Format("%.6g Hz", frames.rate_hz));
+  if (frames.rate_hz > 0) {
+    f.rows.emplace_back("duration", Format("%.2f s", frames.frame_count / frames.rate_hz));
+  }
+  f.rows.emplace_back("segments tracked", std::to_string(frames.segments.size()) + " of 15");
+  f.rows.emplace_back("reference frame", std::to_string(frames.reference_frame));
   return frames;
 }
 
-void RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log) {
+SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log) {
   options.avatar.Validate();  // before minutes of synthesis, not after
-  const synth::SegmentFrames frames = LoadSegmentFrames(options.capture, log);
+  SynthRun run;
+  run.frames = LoadSegmentFrames(options.capture, log, &run.facts);
+  if (!options.capture.display_path.empty()) run.frames.source = options.capture.display_path;
+  const synth::SegmentFrames& frames = run.frames;
   synth::SynthesisOptions synthesis;
   synthesis.joint = options.joint;
   synthesis.frame_selection = options.frame_selection;
   synthesis.max_frames = options.max_frames;
   synthesis.repeats = options.repeats;
   if (!options.topology.empty()) synthesis.topology = synth::ReadTopology(options.topology);
-  const synth::SynthesisResult result = synth::SynthesizeSkeleton(frames, synthesis);
+  run.result = synth::SynthesizeSkeleton(frames, synthesis);
+  const synth::SynthesisResult& result = run.result;
   for (const std::string& message : result.messages) log << "synthesis: " << message << "\n";
 
   std::filesystem::create_directories(options.output);
@@ -142,6 +192,7 @@ void RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log)
         << synth::TopologyComparisonTable(comparison) << "wrote " << options.output
         << "/topologies.json\n";
   }
+  return run;
 }
 
 }  // namespace humsynth::app

@@ -7,6 +7,8 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace humsynth::app {
 
@@ -16,11 +18,20 @@ struct CaptureOptions {
   std::string bvh_map;    ///< BVH joint mapping file; empty: the CMU names
   std::string up;         ///< x, y or z; empty: the format's convention
   std::optional<int> reference_frame;
+  /// The capture's name in skeleton.json and the report; empty: `capture` (set when the file is
+  /// read from a staging folder that is renamed later).
+  std::string display_path;
+};
+
+/// What a capture file is, in words for report.html: (fact, value) rows such as ("format", "C3D").
+struct CaptureFacts {
+  std::vector<std::pair<std::string, std::string>> rows;
 };
 
 /// Segment frames of any capture humsynth reads: marker clusters fitted for C3D and TRC, joints
-/// taken directly for BVH. Messages go to `log`.
-synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostream& log);
+/// taken directly for BVH. Messages go to `log`; the file's facts to `facts` when given.
+synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostream& log,
+                                       CaptureFacts* facts = nullptr);
 
 struct SynthOptions {
   CaptureOptions capture;
@@ -35,10 +46,17 @@ struct SynthOptions {
   bool compare_topologies = false;
 };
 
+/// What `humsynth synth` computed, for callers in the same process (`humsynth run`'s report).
+struct SynthRun {
+  CaptureFacts facts;
+  synth::SegmentFrames frames;
+  synth::SynthesisResult result;
+};
+
 /// `humsynth synth`: writes skeleton.json, trajectory.csv, segments.csv, avatar.xml (the MJCF
 /// avatar) and scene.xml (the avatar on a floor, for `mujoco-simulate`) into the output folder
 /// and prints a per-joint summary to `out`; notes, each joint's uncertainty and what its motion
 /// could not determine to `log`. With `compare_topologies` also topologies.json and its table.
-void RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log);
+SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log);
 
 }  // namespace humsynth::app

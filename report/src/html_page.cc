@@ -56,6 +56,12 @@ HtmlPage& HtmlPage::AddParagraph(std::string_view text) {
 
 HtmlPage& HtmlPage::AddTable(const std::vector<std::string>& header,
                              const std::vector<std::vector<std::string>>& rows) {
+  return AddTable(header, rows, std::vector<std::string>(rows.size()), 0);
+}
+
+HtmlPage& HtmlPage::AddTable(const std::vector<std::string>& header,
+                             const std::vector<std::vector<std::string>>& rows,
+                             const std::vector<std::string>& links, std::size_t link_column) {
   for (std::size_t r = 0; r < rows.size(); ++r) {
     if (rows[r].size() != header.size()) {
       throw std::invalid_argument("HtmlPage::AddTable: row " + std::to_string(r) + " has " +
@@ -63,12 +69,33 @@ HtmlPage& HtmlPage::AddTable(const std::vector<std::string>& header,
                                   std::to_string(header.size()));
     }
   }
+  if (links.size() != rows.size()) {
+    throw std::invalid_argument("HtmlPage::AddTable: " + std::to_string(links.size()) +
+                                " links for " + std::to_string(rows.size()) + " rows");
+  }
+  if (link_column >= header.size() && !header.empty()) {
+    throw std::invalid_argument("HtmlPage::AddTable: link column " + std::to_string(link_column) +
+                                " outside the " + std::to_string(header.size()) + " columns");
+  }
+  for (const std::string& link : links) {
+    if (link.find(':') != std::string::npos || (!link.empty() && link[0] == '/')) {
+      throw std::invalid_argument("HtmlPage::AddTable: expected a relative link, got \"" + link +
+                                  "\"");
+    }
+  }
   body_ += "<table>\n<thead><tr>";
   for (const std::string& cell : header) body_ += "<th>" + EscapeXml(cell) + "</th>";
   body_ += "</tr></thead>\n<tbody>\n";
-  for (const std::vector<std::string>& row : rows) {
+  for (std::size_t r = 0; r < rows.size(); ++r) {
     body_ += "<tr>";
-    for (const std::string& cell : row) body_ += "<td>" + EscapeXml(cell) + "</td>";
+    for (std::size_t c = 0; c < rows[r].size(); ++c) {
+      const std::string text = EscapeXml(rows[r][c]);
+      if (c == link_column && !links[r].empty()) {
+        body_ += "<td><a href=\"" + EscapeXml(links[r]) + "\">" + text + "</a></td>";
+      } else {
+        body_ += "<td>" + text + "</td>";
+      }
+    }
     body_ += "</tr>\n";
   }
   body_ += "</tbody>\n</table>\n";

@@ -3,6 +3,7 @@
 /// One self-contained HTML page (report.html, the batch index): headings, text, tables, SVG plots
 /// inline and PNG pictures as data: URIs, so the single file is the whole report.
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,6 +28,14 @@ class HtmlPage {
   /// std::invalid_argument naming the row.
   HtmlPage& AddTable(const std::vector<std::string>& header,
                      const std::vector<std::vector<std::string>>& rows);
+  /// As AddTable, with the cell in column `link_column` of row r a link to `links[r]` (empty: plain
+  /// text): how the batch index points at each capture's report.html. Links are relative
+  /// addresses of files beside the page ("walk/report.html"), never a scheme or an absolute path,
+  /// so a copied batch folder still works; throws std::invalid_argument for a link with ':' or a
+  /// leading '/', a column outside the header, or links and rows that differ in number.
+  HtmlPage& AddTable(const std::vector<std::string>& header,
+                     const std::vector<std::vector<std::string>>& rows,
+                     const std::vector<std::string>& links, std::size_t link_column);
   /// An SVG document (LinePlotSvg, BarChartSvg) inlined as a figure, with an optional caption.
   /// Throws std::invalid_argument unless `svg` is one `<svg …>…</svg>` element without XML
   /// declaration.

@@ -1,0 +1,87 @@
+#include "batch_index.h"
+
+#include <humsynth/report/html_page.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace humsynth::app {
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+
+std::string Number(double value, int decimals) {
+  if (!std::isfinite(value)) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+std::string Quoted(const std::string& cell) {
+  if (cell.find_first_of(",\"\r\n") == std::string::npos) return cell;
+  std::string quoted = "\"";
+  for (char c : cell) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+std::vector<std::string> Cells(const BatchRow& row) {
+  const ChainSummary& all = row.summary.overall;
+  const bool s = row.has_summary;
+  return {row.capture.path,
+          row.capture.name,
+          row.status,
+          row.reason,
+          s ? Number(1e3 * all.joint_pos_rms_m, 3) : "",
+          s ? Number(kDeg * all.joint_rot_rms_rad, 3) : "",
+          s ? Number(1e3 * all.kinematic_pos_rms_m, 3) : "",
+          s ? Number(1e3 * all.dynamic_pos_rms_m, 3) : "",
+          s ? Number(kDeg * all.dynamic_rot_rms_rad, 3) : "",
+          s ? Number(row.summary.seconds, 2) : "",
+          s ? row.capture.name + "/report.html" : ""};
+}
+
+}  // namespace
+
+std::string BatchSummaryCsv(const std::vector<BatchRow>& rows) {
+  std::string csv =
+      "capture,name,status,reason,joint_pos_rms_mm,joint_rot_rms_deg,kinematic_pos_rms_mm,"
+      "dynamic_pos_rms_mm,dynamic_rot_rms_deg,seconds,report\n";
+  for (const BatchRow& row : rows) {
+    const std::vector<std::string> cells = Cells(row);
+    for (std::size_t c = 0; c < cells.size(); ++c) csv += (c ? "," : "") + Quoted(cells[c]);
+    csv += "\n";
+  }
+  return csv;
+}
+
+std::string BatchIndexHtml(const std::vector<BatchRow>& rows, const std::string& title) {
+  report::HtmlPage page(title);
+  int ok = 0;
+  int failed = 0;
+  int pending = 0;
+  for (const BatchRow& row : rows) {
+    if (row.has_summary) ++ok;
+    if (row.status == "failed") ++failed;
+    if (row.status == "pending") ++pending;
+  }
+  page.AddParagraph(std::to_string(rows.size()) + " captures: " + std::to_string(ok) +
+                    " with a report, " + std::to_string(failed) + " failed, " +
+                    std::to_string(pending) +
+                    " pending. Errors: the worst joint's rms fit error, and the replay's tracking "
+                    "error pooled over the chains (rms). Each name links to its report.");
+  std::vector<std::vector<std::string>> table;
+  std::vector<std::string> links;
+  for (const BatchRow& row : rows) {
+    std::vector<std::string> cells = Cells(row);
+    links.push_back(cells.back());
+    cells.pop_back();
+    cells.erase(cells.begin());  // the path is long; the name says which
+    table.push_back(cells);
+  }
+  page.AddTable({"name", "status", "reason", "joint pos mm", "joint rot °", "kinematic mm",
+                 "dynamic mm", "dynamic °", "seconds"},
+                table, links, 0);
+  return page.Render();
+}
+
+}  // namespace humsynth::app

@@ -1,0 +1,32 @@
+#pragma once
+
+/// What `batch` writes over all its captures: DIR/summary.csv and DIR/index.html.
+
+#include <string>
+#include <vector>
+
+#include "batch_command.h"
+#include "run_summary.h"
+
+namespace humsynth::app {
+
+/// One capture's line: its run's summary when its folder is complete.
+struct BatchRow {
+  BatchCapture capture;
+  /// ok, diverged (folder complete, a replay blew up), failed (no folder; see reason) or pending
+  /// (not run yet, e.g. another shard's).
+  std::string status;
+  std::string reason;  ///< why it failed or what it is waiting for; empty when ok
+  bool has_summary = false;
+  RunSummary summary;
+};
+
+/// summary.csv: `capture,name,status,reason,joint_pos_rms_mm,joint_rot_rms_deg,
+/// kinematic_pos_rms_mm,dynamic_pos_rms_mm,dynamic_rot_rms_deg,seconds,report` (overall values:
+/// the worst joint, tracking pooled over chains; empty where not measured), quoted as RFC 4180.
+std::string BatchSummaryCsv(const std::vector<BatchRow>& rows);
+
+/// index.html: the same table, each complete capture linked to its report.html.
+std::string BatchIndexHtml(const std::vector<BatchRow>& rows, const std::string& title);
+
+}  // namespace humsynth::app

@@ -1,0 +1,78 @@
+#include "command_options.h"
+
+namespace humsynth::app {
+
+void AddSynthOptions(CLI::App& command, SynthOptions& synth, int& reference_frame) {
+  command.add_option("--markerset", synth.capture.markerset,
+                     "plug-in-gait, cmu, another built-in name or a humsynth.markerset/1 file "
+                     "(default: markerset.json beside the capture, else automatic)");
+  command.add_option("--bvh-map", synth.capture.bvh_map,
+                     "for BVH: a humsynth.bvhmap/1 file (default: the CMU joint names)");
+  command
+      .add_option("--up", synth.capture.up,
+                  "the capture's up axis (default: z for C3D, y "
+                  "for TRC and BVH)")
+      ->check(CLI::IsMember({"x", "y", "z"}));
+  command
+      .add_option("--reference-frame", reference_frame,
+                  "the reference configuration (default: the first frame in which every "
+                  "segment is tracked)")
+      ->check(CLI::NonNegativeNumber);
+  command.add_option("--topology", synth.topology,
+                     "a humsynth.topology/1 file setting joint types (R, T, S, rigid)");
+  command
+      .add_option("--translation-scale", synth.joint.translation_scale_m,
+                  "weigh the translation part of the error by 1/L metres (0: the paper's "
+                  "metric)")
+      ->capture_default_str();
+  command.add_option("--loss", synth.joint.loss, "none, huber or cauchy")->capture_default_str();
+  command.add_option("--loss-scale", synth.joint.loss_scale, "where the robust loss starts")
+      ->capture_default_str();
+  command
+      .add_option("--frames-used", synth.frame_selection,
+                  "frames the structure is fitted to: all, even or informative "
+                  "(with --max-frames)")
+      ->capture_default_str();
+  command
+      .add_option("--max-frames", synth.max_frames, "with --frames-used even|informative: how many")
+      ->capture_default_str();
+  command
+      .add_option("--repeats", synth.repeats,
+                  "the paper's repeated synthesis: average over N interleaved subsets")
+      ->capture_default_str();
+  command.add_flag("--compare-topologies", synth.compare_topologies,
+                   "also fit every tracked joint as rigid, R, T and S and compare their errors "
+                   "(topologies.json)");
+  command
+      .add_option("--mass", synth.avatar.mass_kg,
+                  "the performer's body mass, kg: the avatar's segment masses (de Leva 1996)")
+      ->capture_default_str();
+}
+
+void AddReplayOptions(CLI::App& command, ReplayCommandOptions& replay) {
+  command
+      .add_option("--root", replay.root,
+                  "fixed: pelvis held, poses compared in its frame; driven: pelvis follows the "
+                  "captured root")
+      ->check(CLI::IsMember({"fixed", "driven"}))
+      ->capture_default_str();
+  command
+      .add_option("--mode", replay.mode,
+                  "kinematic: set the angles, kinematics only; dynamic: step the physics under "
+                  "position control; both")
+      ->check(CLI::IsMember({"kinematic", "dynamic", "both"}))
+      ->capture_default_str();
+  command.add_option("--gravity", replay.gravity, "on or off")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  command.add_option("--timestep", replay.timestep_s,
+                     "simulation step, s (default: the avatar's own)");
+  command
+      .add_option("--feed-forward", replay.feed_forward,
+                  "what the servos get besides the target angle: none, velocity (damping "
+                  "compensation) or inverse (also the inverse-dynamics torques)")
+      ->check(CLI::IsMember({"none", "velocity", "inverse"}))
+      ->capture_default_str();
+}
+
+}  // namespace humsynth::app

@@ -1,0 +1,113 @@
+#include "run_command.h"
+
+#include <humsynth/synth/atomic_file.h>
+
+#include <chrono>
+#include <sstream>
+
+#include "staging_folder.h"
+
+namespace humsynth::app {
+namespace fs = std::filesystem;
+
+namespace {
+
+// The stage lines a person watches on a terminal; silent otherwise.
+class Progress {
+ public:
+  Progress(bool on, std::ostream& err) : on_(on), err_(err) {}
+  void Stage(int k, const std::string& what) {
+    if (on_) err_ << "[" << k << "/" << kStages << "] " << what << "\n" << std::flush;
+  }
+
+ private:
+  static constexpr int kStages = 4;
+  bool on_;
+  std::ostream& err_;
+};
+
+// The messages of the stages a reader of report.html should see: what was left out, bridged or
+// could not be determined, and anything MuJoCo said.
+std::vector<std::string> NotesOf(const std::string& log) {
+  std::vector<std::string> notes;
+  std::istringstream lines(log);
+  std::string line;
+  for (const char* prefix :
+       {"note: ", "segments: ", "synthesis: ", "observability: ", "replay ", "MuJoCo: "}) {
+    lines.clear();
+    lines.seekg(0);
+    while (std::getline(lines, line)) {
+      if (line.rfind(prefix, 0) == 0) notes.push_back(line);
+    }
+  }
+  return notes;
+}
+
+}  // namespace
+
+RunSummary RunIntoFolder(const RunOptions& options, const fs::path& folder, std::ostream& err) {
+  const auto start = std::chrono::steady_clock::now();
+  Progress progress(options.progress, err);
+  std::ostringstream log;  // run.log: every stage's table and messages, in order
+  try {
+    SynthOptions synth = options.synth;
+    synth.output = folder.string();
+    progress.Stage(1, "reading " + synth.capture.capture +
+                          ", fitting segment frames, synthesizing the skeleton");
+    const SynthRun synthesized = RunSynth(synth, log, log);
+
+    ReplayCommandOptions replay = options.replay;
+    replay.dir = folder.string();
+    replay.progress = options.progress;
+    replay.progress_out = &err;
+    progress.Stage(2, "replaying on the avatar in MuJoCo (" + replay.mode + ")");
+    const std::vector<sim::ReplayRun> runs = ReplayDir(replay, log, log);
+
+    progress.Stage(3, "writing report.html");
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::string name =
+        synth.capture.display_path.empty() ? synth.capture.capture : synth.capture.display_path;
+    const RunSummary summary = SummarizeRun(name, synthesized.result.skeleton, runs, seconds);
+    RunReportInput report;
+    report.facts = &synthesized.facts;
+    report.skeleton = &synthesized.result.skeleton;
+    report.trajectory = &synthesized.result.trajectory;
+    report.runs = &runs;
+    report.summary = &summary;
+    report.notes = NotesOf(log.str());
+    // report.pictures: offscreen renderings of the avatar go here when sim can render them.
+    synth::WriteFileAtomically((folder / "report.html").string(), RunReportHtml(report));
+    synth::WriteFileAtomically((folder / "run.json").string(), RunSummaryJson(summary));
+    log << RunSummaryTable(summary);
+    synth::WriteFileAtomically((folder / "run.log").string(), log.str());
+    return summary;
+  } catch (...) {
+    // The folder is about to vanish with its run.log: the messages are the user's clue.
+    err << log.str() << std::flush;
+    throw;
+  }
+}
+
+void PrintWhereToLook(const std::string& dir, std::ostream& out) {
+  out << "report:  " << dir << "/report.html   (open it in a browser)\n"
+      << "avatar:  mujoco-simulate " << dir << "/scene.xml\n"
+      << "details: " << dir << "/run.log, skeleton.json, tracking.json\n";
+}
+
+RunSummary RunCapture(const RunOptions& options, std::ostream& out, std::ostream& err) {
+  StagingFolder staging(options.output, options.force);
+  RunSummary summary = RunIntoFolder(options, staging.path(), err);
+  if (options.progress) err << "[4/4] done\n";
+  staging.Commit();
+  out << RunSummaryTable(summary);
+  PrintWhereToLook(staging.target().string(), out);
+  if (summary.status == "diverged") {
+    throw std::runtime_error("a replay diverged: " + staging.target().string() +
+                             "/report.html and tracking.json say where; try --timestep 0.001 or "
+                             "--feed-forward velocity");
+  }
+  return summary;
+}
+
+}  // namespace humsynth::app

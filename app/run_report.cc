@@ -1,0 +1,261 @@
+#include "run_report.h"
+
+#include <humsynth/report/bar_chart.h>
+#include <humsynth/report/html_page.h>
+#include <humsynth/report/line_plot.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+#include "chain_groups.h"
+
+namespace humsynth::app {
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A plot 720 px wide cannot show more than about one sample per pixel; more only grows the file
+// (a 4,000-frame capture would add 100 kB per plot).
+constexpr std::size_t kMaxPlotSamples = 800;
+
+std::string Fixed(double value, int decimals) {
+  if (!std::isfinite(value)) return "–";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+std::string Vec(const Eigen::Vector3d& v, int decimals) {
+  return "(" + Fixed(v.x(), decimals) + ", " + Fixed(v.y(), decimals) + ", " +
+         Fixed(v.z(), decimals) + ")";
+}
+
+std::size_t Stride(std::size_t n) {
+  return std::max<std::size_t>(1, (n + kMaxPlotSamples - 1) / kMaxPlotSamples);
+}
+
+void AddFacts(const RunReportInput& in, report::HtmlPage& page) {
+  page.AddHeading("Capture");
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& [fact, value] : in.facts->rows) rows.push_back({fact, value});
+  page.AddTable({"fact", "value"}, rows);
+}
+
+void AddSummary(const RunReportInput& in, report::HtmlPage& page) {
+  page.AddHeading("Summary per chain");
+  page.AddParagraph(
+      "joint: the chain's worst joint (rms over frames of the synthesized joint's residual); "
+      "kinematic: the avatar posed with the synthesized angles; dynamic: the avatar simulated "
+      "under position control. Tracking errors are rms over the chain's sites and frames.");
+  std::vector<std::vector<std::string>> rows;
+  auto row = [&](const ChainSummary& c) {
+    rows.push_back({c.chain, std::to_string(c.joints), Fixed(1e3 * c.joint_pos_rms_m, 2),
+                    Fixed(kDeg * c.joint_rot_rms_rad, 2), Fixed(1e3 * c.kinematic_pos_rms_m, 2),
+                    Fixed(kDeg * c.kinematic_rot_rms_rad, 2), Fixed(1e3 * c.dynamic_pos_rms_m, 2),
+                    Fixed(kDeg * c.dynamic_rot_rms_rad, 2), Fixed(c.solve_seconds, 2)});
+  };
+  for (const ChainSummary& c : in.summary->chains) row(c);
+  row(in.summary->overall);
+  page.AddTable({"chain", "joints", "joint pos mm", "joint rot °", "kinematic mm", "kinematic °",
+                 "dynamic mm", "dynamic °", "solve s"},
+                rows);
+  page.AddParagraph("status: " + in.summary->status + "; the whole run took " +
+                    Fixed(in.summary->seconds, 1) + " s.");
+}
+
+void AddSkeleton(const RunReportInput& in, report::HtmlPage& page) {
+  page.AddHeading("Skeleton");
+  page.AddParagraph(
+      "Centres and axes in the world frame (Z up, metres) at the reference configuration, frame " +
+      std::to_string(in.skeleton->reference_frame) +
+      " (t = " + Fixed(in.skeleton->reference_time_s, 3) +
+      " s). Errors are the residual of the joint's fit over its frames: the paper's "
+      "dual-quaternion norm, position (mm) and rotation (°), rms / max.");
+  std::vector<std::vector<std::string>> rows;
+  for (const synth::SkeletonJoint& j : in.skeleton->joints) {
+    std::string axes;
+    for (const Eigen::Vector3d& a : j.axes) axes += (axes.empty() ? "" : " ") + Vec(a, 3);
+    std::string warnings;
+    for (const std::string& w : j.observability) warnings += (warnings.empty() ? "" : "; ") + w;
+    const bool e = j.error.has_value();
+    rows.push_back({j.name, std::string(synth::JointTypeName(j.type)), j.parent + " → " + j.child,
+                    Vec(j.center, 3), axes.empty() ? "–" : axes,
+                    e ? Fixed(j.error->dq.rms, 5) : "–",
+                    e ? Fixed(1e3 * j.error->position_m.rms, 2) + " / " +
+                            Fixed(1e3 * j.error->position_m.max, 2)
+                      : "–",
+                    e ? Fixed(kDeg * j.error->rotation_rad.rms, 2) + " / " +
+                            Fixed(kDeg * j.error->rotation_rad.max, 2)
+                      : "–",
+                    std::to_string(j.frames_used), warnings.empty() ? "–" : warnings});
+  }
+  page.AddTable({"joint", "type", "parent → child", "centre m", "axes", "dq rms", "pos mm", "rot °",
+                 "frames", "observability"},
+                rows);
+
+  report::BarChart position{"Joint position error", {}, {"position error", "mm"}, {}};
+  report::BarChart rotation{"Joint rotation error", {}, {"rotation error", "°"}, {}};
+  report::BarSeries pos_rms{"rms", {}, {}, ""}, pos_max{"max", {}, {}, ""};
+  report::BarSeries rot_rms{"rms", {}, {}, ""}, rot_max{"max", {}, {}, ""};
+  for (const synth::SkeletonJoint& j : in.skeleton->joints) {
+    if (!j.error) continue;
+    position.categories.push_back(j.name);
+    rotation.categories.push_back(j.name);
+    pos_rms.values.push_back(1e3 * j.error->position_m.rms);
+    pos_max.values.push_back(1e3 * j.error->position_m.max);
+    rot_rms.values.push_back(kDeg * j.error->rotation_rad.rms);
+    rot_max.values.push_back(kDeg * j.error->rotation_rad.max);
+  }
+  if (position.categories.empty()) return;
+  position.series = {pos_rms, pos_max};
+  rotation.series = {rot_rms, rot_max};
+  page.AddSvg(report::BarChartSvg(position), "Per-joint position error of the fit, mm.");
+  page.AddSvg(report::BarChartSvg(rotation), "Per-joint rotation error of the fit, degrees.");
+}
+
+// Per frame, the rms position error over the chain's sites tracked in that frame.
+report::Series ChainErrorSeries(const sim::ReplayRun& run, const std::string& chain,
+                                const std::vector<std::string>& members) {
+  report::Series series{chain, {}, {}, ""};
+  std::vector<std::size_t> columns;
+  for (std::size_t k = 0; k < run.targets.size(); ++k) {
+    if (std::find(members.begin(), members.end(), run.targets[k].name) != members.end()) {
+      columns.push_back(k);
+    }
+  }
+  if (columns.empty()) return series;
+  const std::size_t stride = Stride(run.time_s.size());
+  for (std::size_t f = 0; f < run.time_s.size(); f += stride) {
+    double sum_sq = 0.0;
+    int n = 0;
+    for (std::size_t k : columns) {
+      const double e = run.errors[f * run.targets.size() + k].position_m;
+      if (!std::isfinite(e)) continue;
+      sum_sq += e * e;
+      ++n;
+    }
+    series.x.push_back(run.time_s[f]);
+    series.y.push_back(n ? 1e3 * std::sqrt(sum_sq / n) : kNaN);
+  }
+  return series;
+}
+
+void AddTracking(const RunReportInput& in, report::HtmlPage& page) {
+  page.AddHeading("Tracking error over time");
+  for (const sim::ReplayRun& run : *in.runs) {
+    const std::string mode = sim::ReplayModeName(run.mode);
+    report::LinePlot plot{
+        mode + " replay: position error per chain", {"time", "s"}, {"position error", "mm"}, {}};
+    for (const std::string& chain : ChainOrder()) {
+      const auto it = sim::TrackingChains().find(chain);
+      if (it == sim::TrackingChains().end()) continue;
+      report::Series s = ChainErrorSeries(run, chain, it->second);
+      if (!s.x.empty()) plot.series.push_back(std::move(s));
+    }
+    std::string caption = "Root " + sim::RootModeName(run.root) + ", gravity " +
+                          (run.gravity ? "on" : "off") +
+                          "; per frame, the rms over the chain's "
+                          "sites of the distance between the simulated and captured site.";
+    if (run.divergence.diverged) {
+      caption += " The simulation diverged at t = " + Fixed(run.divergence.time_s, 3) + " s.";
+    }
+    page.AddSvg(report::LinePlotSvg(plot), caption);
+  }
+}
+
+void AddHingeAngles(const RunReportInput& in, report::HtmlPage& page) {
+  const synth::Trajectory& t = *in.trajectory;
+  if (t.hinges.empty()) return;
+  page.AddHeading("Hinge angles over time");
+  std::map<std::string, std::vector<std::size_t>> by_chain;
+  for (std::size_t h = 0; h < t.hinges.size(); ++h) by_chain[JointChain(t.hinges[h])].push_back(h);
+  const std::size_t stride = Stride(t.time_s.size());
+  for (const std::string& chain : ChainOrder()) {
+    const auto it = by_chain.find(chain);
+    if (it == by_chain.end()) continue;
+    report::LinePlot plot{chain + ": hinge angles", {"time", "s"}, {"angle", "°"}, {}};
+    for (std::size_t h : it->second) {
+      report::Series s{t.hinges[h], {}, {}, ""};
+      for (std::size_t f = 0; f < t.time_s.size(); f += stride) {
+        s.x.push_back(t.time_s[f]);
+        s.y.push_back(kDeg * t.angles[f * t.hinges.size() + h]);
+      }
+      plot.series.push_back(std::move(s));
+    }
+    page.AddSvg(report::LinePlotSvg(plot),
+                "Angles from the reference configuration, as in trajectory.csv.");
+  }
+}
+
+void AddTorques(const RunReportInput& in, report::HtmlPage& page) {
+  const sim::ReplayRun* dynamic = nullptr;
+  const sim::ReplayRun* any = nullptr;
+  for (const sim::ReplayRun& run : *in.runs) {
+    if (!run.inverse_torque.empty()) any = &run;
+    if (run.mode == sim::ReplayMode::kDynamic && !run.actuator_torque.empty()) dynamic = &run;
+  }
+  if (!any) return;
+  page.AddHeading("Joint torques");
+  for (const char* measure : {"peak", "rms"}) {
+    const bool peak = std::string(measure) == "peak";
+    report::BarChart chart{
+        std::string("Joint torque, ") + measure, any->hinges, {"torque", "N·m"}, {}};
+    chart.width = 960;
+    report::BarSeries inverse{"inverse dynamics of the capture", {}, {}, ""};
+    for (const sim::TorqueSummary& s : any->inverse_torque) {
+      inverse.values.push_back(peak ? s.peak_nm : s.rms_nm);
+    }
+    chart.series.push_back(inverse);
+    if (dynamic && dynamic->hinges == any->hinges) {
+      report::BarSeries servo{"servo in the dynamic replay", {}, {}, ""};
+      for (const sim::TorqueSummary& s : dynamic->actuator_torque) {
+        servo.values.push_back(peak ? s.peak_nm : s.rms_nm);
+      }
+      chart.series.push_back(servo);
+    }
+    page.AddSvg(report::BarChartSvg(chart),
+                std::string("The ") + measure +
+                    " torque about each hinge: what the captured motion needs (inverse dynamics) "
+                    "and what the position servos delivered.");
+  }
+}
+
+void AddPictures(const RunReportInput& in, report::HtmlPage& page) {
+  if (in.pictures.empty()) return;
+  page.AddHeading("Pictures");
+  for (const ReportPicture& p : in.pictures) {
+    page.AddPng(p.png, p.alt.empty() ? p.caption : p.alt, p.caption);
+  }
+}
+
+void AddNotes(const RunReportInput& in, report::HtmlPage& page) {
+  if (in.notes.empty()) return;
+  page.AddHeading("Notes");
+  std::vector<std::vector<std::string>> rows;
+  for (const std::string& note : in.notes) rows.push_back({note});
+  page.AddTable({"note"}, rows);
+}
+
+}  // namespace
+
+std::string RunReportHtml(const RunReportInput& input) {
+  if (!input.facts || !input.skeleton || !input.trajectory || !input.runs || !input.summary) {
+    throw std::invalid_argument("RunReportHtml: every input pointer must be set");
+  }
+  report::HtmlPage page("humsynth report: " + input.skeleton->source);
+  AddFacts(input, page);
+  AddSummary(input, page);
+  AddSkeleton(input, page);
+  AddTracking(input, page);
+  AddHingeAngles(input, page);
+  AddTorques(input, page);
+  AddPictures(input, page);
+  AddNotes(input, page);
+  return page.Render();
+}
+
+}  // namespace humsynth::app

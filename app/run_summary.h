@@ -1,0 +1,50 @@
+#pragma once
+
+/// The short result of one `humsynth run`, per chain: the table printed at the end, DIR/run.json
+/// (`humsynth.run/1`), and the row `humsynth batch` puts in summary.csv.
+
+#include <humsynth/sim/replay.h>
+#include <humsynth/synth/skeleton.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace humsynth::app {
+
+inline constexpr double kUnmeasured = std::numeric_limits<double>::quiet_NaN();
+
+/// One chain (or "all"): NaN where nothing was measured.
+struct ChainSummary {
+  std::string chain;
+  int joints = 0;                        ///< synthesized joints with an error (rigid ones excluded)
+  double joint_pos_rms_m = kUnmeasured;  ///< the worst joint's rms position error (synthesis)
+  double joint_rot_rms_rad = kUnmeasured;
+  double solve_seconds = 0.0;                ///< the chain's joints' solve times
+  double kinematic_pos_rms_m = kUnmeasured;  ///< replay: pooled rms over the chain's sites
+  double kinematic_rot_rms_rad = kUnmeasured;
+  double dynamic_pos_rms_m = kUnmeasured;
+  double dynamic_rot_rms_rad = kUnmeasured;
+};
+
+struct RunSummary {
+  std::string capture;
+  std::string status = "ok";  ///< "ok" or "diverged" (a replay blew up; the report says where)
+  double seconds = 0.0;       ///< the whole run, wall time
+  std::vector<ChainSummary> chains;  ///< those with a joint or a tracked site, in ChainOrder()
+  ChainSummary overall;              ///< chain "all": worst joint, tracking pooled over chains
+};
+
+RunSummary SummarizeRun(const std::string& capture, const synth::Skeleton& skeleton,
+                        const std::vector<sim::ReplayRun>& runs, double seconds);
+
+/// The table printed at the end of `run`: mm and degrees.
+std::string RunSummaryTable(const RunSummary& summary);
+
+/// DIR/run.json: `{"format": "humsynth.run/1", "capture", "status", "seconds", "chains": {name:
+/// {...}}, "overall": {...}}` in SI units, NaN as null.
+std::string RunSummaryJson(const RunSummary& summary);
+/// Reads what RunSummaryJson wrote; throws InputError naming the file when it is not one.
+RunSummary ReadRunSummaryJson(const std::string& path);
+
+}  // namespace humsynth::app

@@ -1,0 +1,71 @@
+#include "staging_folder.h"
+
+#include <humsynth/synth/input_error.h>
+#include <unistd.h>
+
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
+namespace humsynth::app {
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path Sibling(const fs::path& dir, const std::string& suffix) {
+  fs::path clean = dir;
+  if (!clean.has_filename()) clean = clean.parent_path();  // "out/" names the folder "out"
+  return clean.parent_path() / (clean.filename().string() + suffix);
+}
+
+}  // namespace
+
+StagingFolder::StagingFolder(fs::path dir, bool replace) : replace_(replace) {
+  if (!dir.has_filename()) dir = dir.parent_path();
+  target_ = dir;
+  if (fs::exists(target_)) {
+    if (!fs::is_directory(target_)) {
+      throw InputError(target_.string() + ": exists and is not a folder; choose another -o");
+    }
+    if (!replace_) {
+      throw InputError(target_.string() +
+                       ": already exists; pass --force to replace it, or choose another -o");
+    }
+  }
+  staging_ = Sibling(target_, ".tmp-" + std::to_string(getpid()));
+  std::error_code ec;
+  fs::remove_all(staging_, ec);  // a leftover of an earlier process that had our pid
+  fs::create_directories(staging_, ec);
+  if (ec) {
+    throw std::runtime_error(staging_.string() + ": cannot create the folder: " + ec.message());
+  }
+}
+
+StagingFolder::~StagingFolder() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+}
+
+void StagingFolder::Commit() {
+  std::error_code ec;
+  fs::path aside;
+  if (fs::exists(target_)) {
+    if (!replace_) throw InputError(target_.string() + ": appeared while running; not replaced");
+    aside = Sibling(target_, ".old-" + std::to_string(getpid()));
+    fs::remove_all(aside, ec);
+    fs::rename(target_, aside, ec);
+    if (ec) throw std::runtime_error(target_.string() + ": cannot move aside: " + ec.message());
+  }
+  fs::rename(staging_, target_, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    if (!aside.empty()) fs::rename(aside, target_, ec);  // put the old output back
+    throw std::runtime_error(staging_.string() + ": cannot rename to " + target_.string() + ": " +
+                             why);
+  }
+  committed_ = true;
+  if (!aside.empty()) fs::remove_all(aside, ec);
+}
+
+}  // namespace humsynth::app
