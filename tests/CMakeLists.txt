@@ -44,11 +44,20 @@ humsynth_add_test(sim_test
   LIBS humsynth::sim humsynth_test_support nlohmann_json::nlohmann_json)
 
 humsynth_add_test(app_test
-  SOURCES app/cli_test.cc
+  SOURCES app/cli_test.cc app/run_cli_test.cc
   LIBS GTest::gtest)
 target_compile_definitions(app_test PRIVATE
   HUMSYNTH_BINARY="$<TARGET_FILE:humsynth>" HUMSYNTH_VERSION="${PROJECT_VERSION}")
+target_include_directories(app_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(app_test humsynth)
+
+# The commands in-process: batch's plan, the staging folder, report.html.
+humsynth_add_test(app_commands_test
+  SOURCES
+    app/batch_plan_test.cc
+    app/run_report_test.cc
+    app/staging_folder_test.cc
+  LIBS humsynth_commands humsynth_test_support tinyxml2::tinyxml2)
 
 # MuJoCo 3.x: the exported avatar and scene load in MuJoCo 3.3.8 (the npm package mujoco-js, a
 # WebAssembly build, under Node) and agree with 2.2.2. scripts/setup.sh installs the package into

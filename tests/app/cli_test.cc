@@ -9,34 +9,15 @@
 #include <cstdlib>
 #include <string>
 
+#include "app/cli_support.h"
+
+using humsynth::testing::CommandResult;
+using humsynth::testing::ExpectBadInput;
+using humsynth::testing::RunHumsynth;
+
 namespace {
 
 using ::testing::HasSubstr;
-
-struct CommandResult {
-  int status;
-  std::string output;  // stdout and stderr together
-};
-
-CommandResult RunHumsynth(const std::string& args) {
-  const std::string command = std::string(HUMSYNTH_BINARY) + " " + args + " 2>&1 < /dev/null";
-  FILE* pipe = popen(command.c_str(), "r");
-  CommandResult run{-1, ""};
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) run.output += buffer.data();
-  const int raw = pclose(pipe);
-  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return run;
-}
-
-// Bad input or usage: exit status 2 and a message that says `says`.
-void ExpectBadInput(const std::string& args, const std::string& says) {
-  SCOPED_TRACE("humsynth " + args);
-  const CommandResult run = RunHumsynth(args);
-  EXPECT_EQ(run.status, 2);
-  EXPECT_THAT(run.output, HasSubstr(says));
-}
 
 TEST(Cli, VersionPrintsTheProjectVersion) {
   const CommandResult run = RunHumsynth("--version");
@@ -54,9 +35,7 @@ TEST(Cli, SelfCheckPassesAndShowsTheJoints) {
   EXPECT_THAT(run.output, HasSubstr("S-T-R chain"));
 }
 
-TEST(Cli, UnknownCommandIsAUsageError) {
-  ExpectBadInput("frobnicate", "frobnicate");
-}
+TEST(Cli, UnknownCommandIsAUsageError) { ExpectBadInput("frobnicate", "frobnicate"); }
 
 TEST(Cli, HelpListsTheCommands) {
   const CommandResult run = RunHumsynth("--help");

@@ -1,0 +1,109 @@
+// batch's plan: capture arguments, folder names, shards, and the run summary it reads back.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <humsynth/synth/atomic_file.h>
+#include <humsynth/synth/input_error.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "batch_command.h"
+#include "batch_index.h"
+#include "run_summary.h"
+#include "support/test_support.h"
+
+namespace humsynth::app {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(BatchCapture, ReadsMarkerSetAndUpAxisAfterThePath) {
+  const BatchCapture plain = ParseBatchCapture("data/trial 1.c3d", "arg 1");
+  EXPECT_EQ(plain.path, "data/trial 1.c3d");
+  EXPECT_EQ(plain.markerset, "");
+  const BatchCapture both =
+      ParseBatchCapture("c:/lab/walk.trc:markerset=qualisys-gait:up=y", "arg 2");
+  EXPECT_EQ(both.path, "c:/lab/walk.trc");  // a ':' inside the path stays in the path
+  EXPECT_EQ(both.markerset, "qualisys-gait");
+  EXPECT_EQ(both.up, "y");
+}
+
+TEST(BatchCapture, RefusesUnknownKeysAndBadAxesNamingTheArgument) {
+  for (const char* bad : {"a.c3d:up=w", "a.c3d:markerset=", ":up=z", "a.c3d:up=z:colour=red"}) {
+    SCOPED_TRACE(bad);
+    try {
+      ParseBatchCapture(bad, "list.txt:7");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("list.txt:7"));
+    }
+  }
+}
+
+TEST(BatchCapture, NamesAreStemsMadeUniqueByTheirFolder) {
+  std::vector<BatchCapture> captures = {{"a/walk.c3d", "", "", ""},
+                                        {"b/walk.c3d", "", "", ""},
+                                        {"b/run.trc", "", "", ""},
+                                        {"b/walk.trc", "", "", ""}};
+  AssignBatchNames(captures);
+  EXPECT_EQ(captures[0].name, "a_walk");
+  EXPECT_EQ(captures[1].name, "b_walk");
+  EXPECT_EQ(captures[2].name, "run");
+  EXPECT_EQ(captures[3].name, "b_walk_2");  // same folder and stem: a counter
+}
+
+TEST(BatchShard, CountsFromZeroAndRefusesTheRest) {
+  const Shard shard = ParseShard("2/4");
+  EXPECT_EQ(shard.index, 2);
+  EXPECT_EQ(shard.count, 4);
+  EXPECT_EQ(ParseShard("0/1").count, 1);
+  for (const char* bad : {"4/4", "-1/3", "1/0", "1", "1/2x", "a/b", ""}) {
+    SCOPED_TRACE(bad);
+    EXPECT_THROW(ParseShard(bad), InputError);
+  }
+}
+
+TEST(RunSummary, JsonRoundTripsWithUnmeasuredValuesAsNull) {
+  RunSummary summary;
+  summary.capture = "walk.c3d";
+  summary.status = "diverged";
+  summary.seconds = 1.25;
+  ChainSummary arm;
+  arm.chain = "arm_l";
+  arm.joints = 3;
+  arm.joint_pos_rms_m = 0.004;
+  arm.kinematic_pos_rms_m = 0.008;
+  summary.chains = {arm};
+  summary.overall = arm;
+  summary.overall.chain = "all";
+  const std::string json = RunSummaryJson(summary);
+  EXPECT_THAT(json, HasSubstr("\"dynamic_pos_rms_m\": null"));
+  const std::string path = ::testing::TempDir() + "/run_summary_test.json";
+  synth::WriteFileAtomically(path, json);
+  const RunSummary back = ReadRunSummaryJson(path);
+  EXPECT_EQ(back.capture, "walk.c3d");
+  EXPECT_EQ(back.status, "diverged");
+  ASSERT_EQ(back.chains.size(), 1u);
+  EXPECT_EQ(back.chains[0].joints, 3);
+  EXPECT_DOUBLE_EQ(back.chains[0].joint_pos_rms_m, 0.004);  // JSON keeps 17 digits
+  EXPECT_TRUE(std::isnan(back.overall.dynamic_pos_rms_m));
+  synth::WriteFileAtomically(path, "{\"format\": \"humsynth.skeleton/1\"}");
+  EXPECT_THROW(ReadRunSummaryJson(path), InputError);
+}
+
+TEST(BatchIndex, CsvQuotesReasonsAndLeavesUnmeasuredCellsEmpty) {
+  BatchRow failed;
+  failed.capture = {"x/bad.c3d", "", "", "bad"};
+  failed.status = "failed";
+  failed.reason = "x/bad.c3d: byte 3: \"not\" a C3D, sorry";
+  const std::string csv = BatchSummaryCsv({failed});
+  EXPECT_THAT(csv, HasSubstr("x/bad.c3d,bad,failed,\"x/bad.c3d: byte 3: \"\"not\"\" a C3D, "
+                             "sorry\",,,,,,,\n"));
+  const std::string html = BatchIndexHtml({failed}, "lab");
+  EXPECT_THAT(html, HasSubstr("&quot;not&quot; a C3D"));
+  EXPECT_THAT(html, ::testing::Not(HasSubstr("<a href")));  // no report, no link
+}
+
+}  // namespace
+}  // namespace humsynth::app

@@ -1,0 +1,144 @@
+// report.html from a real (small) run: the sections, the plots, and the picture hook.
+
+#include "run_report.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <humsynth/synth/atomic_file.h>
+#include <humsynth/synth/performer.h>
+#include <tinyxml2.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "replay_command.h"
+#include "report/xml_test_support.h"
+#include "run_command.h"
+#include "synth_command.h"
+
+namespace humsynth::app {
+namespace {
+
+namespace fs = std::filesystem;
+using report::Elements;
+using report::ParsesAsXml;
+using ::testing::HasSubstr;
+
+// A 1 × 1 PNG, as in the report library's tests: the page checks the signature only.
+const std::string kPixelPng(
+    "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x01"
+    "\x00\x00\x00\x01\x08\x06\x00\x00\x00\x1f\x15\xc4\x89\x00\x00\x00\x0b\x49\x44\x41\x54"
+    "\x78\xda\x63\x60\x00\x02\x00\x00\x05\x00\x01\xe9\xfa\xdc\xd8\x00\x00\x00\x00\x49"
+    "\x45\x4e\x44\xae\x42\x60\x82",
+    68);
+
+// One synthesis and replay of a short generated walk, shared by the tests (about 0.3 s).
+class RunReportTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // ctest runs each test in its own process, in parallel: one folder per process.
+    dir_ = new fs::path(fs::path(::testing::TempDir()) /
+                        ("run_report_test_" + std::to_string(getpid())));
+    fs::remove_all(*dir_);
+    synth::PerformerOptions performer;
+    performer.frames = 90;
+    performer.noise_mm = 0.5;
+    synth::WritePerformer(synth::GeneratePerformer(performer), (*dir_ / "in").string());
+    SynthOptions options;
+    options.capture.capture = (*dir_ / "in" / "capture.c3d").string();
+    options.output = (*dir_ / "out").string();
+    std::ostringstream quiet;
+    synth_ = new SynthRun(RunSynth(options, quiet, quiet));
+    ReplayCommandOptions replay;
+    replay.dir = options.output;
+    runs_ = new std::vector<sim::ReplayRun>(ReplayDir(replay, quiet, quiet));
+    summary_ = new RunSummary(SummarizeRun("walk", synth_->result.skeleton, *runs_, 1.0));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete summary_;
+    delete runs_;
+    delete synth_;
+    delete dir_;
+  }
+
+  RunReportInput Input() const {
+    RunReportInput input;
+    input.facts = &synth_->facts;
+    input.skeleton = &synth_->result.skeleton;
+    input.trajectory = &synth_->result.trajectory;
+    input.runs = runs_;
+    input.summary = summary_;
+    input.notes = {"synthesis: a note"};
+    return input;
+  }
+
+  static fs::path* dir_;
+  static SynthRun* synth_;
+  static std::vector<sim::ReplayRun>* runs_;
+  static RunSummary* summary_;
+};
+
+fs::path* RunReportTest::dir_ = nullptr;
+SynthRun* RunReportTest::synth_ = nullptr;
+std::vector<sim::ReplayRun>* RunReportTest::runs_ = nullptr;
+RunSummary* RunReportTest::summary_ = nullptr;
+
+TEST_F(RunReportTest, HoldsEverySectionAndItsPlots) {
+  const std::string html = RunReportHtml(Input());
+  tinyxml2::XMLDocument doc;
+  ASSERT_TRUE(ParsesAsXml(html, doc));
+  std::vector<std::string> headings;
+  for (const tinyxml2::XMLElement* h : Elements(doc, "h2")) headings.push_back(h->GetText());
+  EXPECT_THAT(headings, ::testing::ElementsAre("Capture", "Summary per chain", "Skeleton",
+                                               "Tracking error over time", "Hinge angles over time",
+                                               "Joint torques", "Notes"));
+  // 2 error bar charts, 1 tracking plot per mode (2), 1 hinge plot per chain (5), 2 torque charts.
+  EXPECT_EQ(Elements(doc, "svg").size(), 11u);
+  EXPECT_EQ(Elements(doc, "path", "series").size(), 2u * 5u + 27u);  // chains per mode + hinges
+  EXPECT_EQ(Elements(doc, "img").size(), 0u);  // no pictures given: no section
+  // The skeleton table: a row per joint (14 with the rigid lumbar), naming type and chain.
+  EXPECT_THAT(html, HasSubstr("<td>knee_l</td><td>T</td><td>thigh_l → shank_l</td>"));
+  EXPECT_THAT(html, HasSubstr("<td>marker set</td><td>generated</td>"));
+  EXPECT_THAT(html, HasSubstr("<td>frames</td><td>90</td>"));
+}
+
+TEST_F(RunReportTest, PicturesAreEmbeddedOnlyWhenGiven) {
+  RunReportInput input = Input();
+  input.pictures = {{"t = 0.50 s: the avatar beside the captured frames", "", kPixelPng},
+                    {"strip", "an image strip", kPixelPng}};
+  const std::string html = RunReportHtml(input);
+  tinyxml2::XMLDocument doc;
+  ASSERT_TRUE(ParsesAsXml(html, doc));
+  const auto images = Elements(doc, "img");
+  ASSERT_EQ(images.size(), 2u);
+  EXPECT_THAT(images[0]->Attribute("src"), HasSubstr("data:image/png;base64,iVBORw0KGgo"));
+  EXPECT_STREQ(images[0]->Attribute("alt"), "t = 0.50 s: the avatar beside the captured frames");
+  EXPECT_STREQ(images[1]->Attribute("alt"), "an image strip");
+  EXPECT_THAT(html, HasSubstr("<h2>Pictures</h2>"));
+  input.pictures = {{"not a png", "", "GIF89a"}};
+  EXPECT_THROW(RunReportHtml(input), std::invalid_argument);
+}
+
+TEST_F(RunReportTest, RunIntoFolderWritesTheReportAndTheSummaryLast) {
+  const fs::path folder = *dir_ / "run";
+  fs::create_directories(folder);
+  RunOptions options;
+  options.synth.capture.capture = (*dir_ / "in" / "capture.trc").string();
+  options.replay.mode = "kinematic";
+  std::ostringstream err;
+  const RunSummary summary = RunIntoFolder(options, folder, err);
+  EXPECT_EQ(summary.status, "ok");
+  EXPECT_EQ(summary.chains.size(), 5u);
+  for (const char* file : {"skeleton.json", "avatar.xml", "scene.xml", "tracking.json",
+                           "report.html", "run.json", "run.log"}) {
+    EXPECT_TRUE(fs::exists(folder / file)) << file;
+  }
+  EXPECT_EQ(err.str(), "");  // progress is off and nothing failed
+  EXPECT_THAT(synth::ReadFileBytes((folder / "run.log").string()), HasSubstr("marker set: "));
+}
+
+}  // namespace
+}  // namespace humsynth::app
