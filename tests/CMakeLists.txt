@@ -48,7 +48,7 @@ humsynth_add_test(app_test
   LIBS GTest::gtest)
 target_compile_definitions(app_test PRIVATE
   HUMSYNTH_BINARY="$<TARGET_FILE:humsynth>" HUMSYNTH_VERSION="${PROJECT_VERSION}")
-target_include_directories(app_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(app_test PRIVATE humsynth_test_support)  # SharedDir(), sanitizer skips
 add_dependencies(app_test humsynth)
 
 # The commands in-process: batch's plan, the staging folder, report.html.
@@ -74,6 +74,19 @@ add_test(NAME Mujoco3.AvatarAndSceneLoadAndAgreeWithMujoco2
     "${HUMSYNTH_MUJOCO3_DIR}/node_modules" "${CMAKE_CURRENT_BINARY_DIR}/mujoco3_models")
 set_tests_properties(Mujoco3.AvatarAndSceneLoadAndAgreeWithMujoco2 PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# report.html in headless Chromium (Debian's chromium; skipped without it): the demo's page
+# renders with no console message and holds its plots. 15-25 s, nearly all of it Chromium starting
+# three times. The page is the same under the sanitizer preset, and its demo would only re-run
+# code the sanitized suites cover, so that preset lists it as disabled.
+add_test(NAME Browser.DemoReportRendersInHeadlessChromium
+  COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/browser/report_in_chromium.sh" "$<TARGET_FILE:humsynth>"
+    "${CMAKE_CURRENT_BINARY_DIR}/browser_test")
+set_tests_properties(Browser.DemoReportRendersInHeadlessChromium PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "browser;slow")
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  set_tests_properties(Browser.DemoReportRendersInHeadlessChromium PROPERTIES DISABLED TRUE)
+endif()
 
 # The installed package: a consumer project built against cmake --install's output.
 add_subdirectory(package)

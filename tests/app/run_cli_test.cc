@@ -3,13 +3,17 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "app/cli_support.h"
+#include "support/test_support.h"
 
 namespace {
 
@@ -163,6 +167,61 @@ TEST(CliBatch, ShardsSplitTheListByPositionCountedFromZero) {
   ExpectBadInput("batch " + c3d + " --shard half -o " + out.string(), "I/N");
   ExpectBadInput("batch -o " + out.string(), "no captures given");
   ExpectBadInput("batch " + c3d + ":up=w -o " + out.string(), ":up=w");
+}
+
+// The bar: a batch over every capture of the shared library completes with a report or a
+// clear reason for each. 30-40 s with two jobs in release; skipped under the sanitizers (the
+// same code runs there on the generated captures above) and without ../shared.
+TEST(CliBatch, EveryCaptureOfTheSharedLibraryEndsWithAReportOrAReason) {
+  HUMSYNTH_SKIP_UNDER_SANITIZERS();
+  HUMSYNTH_REQUIRE_SHARED_MOCAP();
+  const fs::path mocap = humsynth::testing::SharedDir() / "mocap";
+  std::vector<std::string> captures;
+  for (const auto& entry : fs::recursive_directory_iterator(mocap)) {
+    const std::string ext = entry.path().extension().string();
+    if (entry.is_regular_file() &&
+        (ext == ".c3d" || ext == ".trc" || ext == ".bvh" || ext == ".amc")) {
+      captures.push_back(entry.path().string());
+    }
+  }
+  std::sort(captures.begin(), captures.end());
+  ASSERT_GE(captures.size(), 20u);
+  std::string arguments;
+  for (const std::string& c : captures) arguments += " " + c;
+  const fs::path out = FreshDir("shared_mocap") / "out";
+  const CommandResult run = RunHumsynth("batch" + arguments + " --jobs 2 -o " + out.string());
+  ASSERT_NE(run.status, 2) << run.output;
+  std::istringstream csv(Read(out / "summary.csv"));
+  std::string line;
+  std::getline(csv, line);  // header
+  std::map<std::string, std::string> status_of;
+  while (std::getline(csv, line)) {
+    const std::string path = line.substr(0, line.find(','));
+    const std::size_t name_end = line.find(',', path.size() + 1);
+    const std::string name = line.substr(path.size() + 1, name_end - path.size() - 1);
+    const std::size_t status_end = line.find(',', name_end + 1);
+    const std::string status = line.substr(name_end + 1, status_end - name_end - 1);
+    const std::string rest = line.substr(status_end + 1);
+    status_of[fs::path(path).filename().string()] = status;
+    SCOPED_TRACE(line);
+    if (status == "failed") {
+      EXPECT_THAT(rest, HasSubstr(path + ": "));         // the reason names the file
+      EXPECT_THAT(rest, HasSubstr("pass --markerset"));  // and says what to do
+    } else {
+      EXPECT_THAT(status, ::testing::AnyOf("ok", "diverged"));
+      EXPECT_TRUE(fs::exists(out / name / "report.html"));
+    }
+  }
+  EXPECT_EQ(status_of.size(), captures.size());
+  // The motion data (mocap/README.md's first table) all give a report with the built-in marker
+  // sets; only format-conformance files whose labels match no marker set may fail.
+  for (const char* motion :
+       {"Movement_trial.c3d", "Qualisys.c3d", "right_knee.c3d", "Vicon.c3d", "01_01.c3d",
+        "85_02.c3d", "HDM_mm_01-02_03_120.c3d", "ballet_reduced.trc", "subject01_walk1.trc",
+        "131_01.bvh", "07_05-walk.amc", "Eb015pi.c3d"}) {
+    EXPECT_NE(status_of[motion], "failed") << motion;
+    EXPECT_NE(status_of[motion], "") << motion << " missing from summary.csv";
+  }
 }
 
 }  // namespace
