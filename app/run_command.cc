@@ -52,8 +52,9 @@ RunSummary RunIntoFolder(const RunOptions& options, const fs::path& folder, std:
   try {
     SynthOptions synth = options.synth;
     synth.output = folder.string();
-    progress.Stage(1, "reading " + synth.capture.capture +
-                          ", fitting segment frames, synthesizing the skeleton");
+    const std::string name =
+        synth.capture.display_path.empty() ? synth.capture.capture : synth.capture.display_path;
+    progress.Stage(1, "reading " + name + ", fitting segment frames, synthesizing the skeleton");
     const SynthRun synthesized = RunSynth(synth, log, log);
 
     ReplayCommandOptions replay = options.replay;
@@ -66,8 +67,6 @@ RunSummary RunIntoFolder(const RunOptions& options, const fs::path& folder, std:
     progress.Stage(3, "writing report.html");
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const std::string name =
-        synth.capture.display_path.empty() ? synth.capture.capture : synth.capture.display_path;
     const RunSummary summary = SummarizeRun(name, synthesized.result.skeleton, runs, seconds);
     RunReportInput report;
     report.facts = &synthesized.facts;
@@ -81,6 +80,7 @@ RunSummary RunIntoFolder(const RunOptions& options, const fs::path& folder, std:
     synth::WriteFileAtomically((folder / "run.json").string(), RunSummaryJson(summary));
     log << RunSummaryTable(summary);
     synth::WriteFileAtomically((folder / "run.log").string(), log.str());
+    progress.Stage(4, "done");
     return summary;
   } catch (...) {
     // The folder is about to vanish with its run.log: the messages are the user's clue.
@@ -98,7 +98,6 @@ void PrintWhereToLook(const std::string& dir, std::ostream& out) {
 RunSummary RunCapture(const RunOptions& options, std::ostream& out, std::ostream& err) {
   StagingFolder staging(options.output, options.force);
   RunSummary summary = RunIntoFolder(options, staging.path(), err);
-  if (options.progress) err << "[4/4] done\n";
   staging.Commit();
   out << RunSummaryTable(summary);
   PrintWhereToLook(staging.target().string(), out);

@@ -2,8 +2,10 @@
 # One command from a fresh Debian 12 machine to a working humsynth: installs the missing Debian
 # packages (apt-get update first), configures and builds with a CMake preset, then runs a job:
 #
-#   bash scripts/setup.sh demo    the main job: humsynth --version, self-check, generate, inspect
-#   bash scripts/setup.sh test    the whole test suite (ctest)
+#   bash scripts/setup.sh demo    the main job: humsynth demo (a generated performer through the
+#                                 whole pipeline), then says where its report.html is
+#   bash scripts/setup.sh test    the whole test suite (ctest); also installs chromium for the
+#                                 test that opens report.html in a headless browser
 #   bash scripts/setup.sh build   install and build only
 #
 # With node and npm present it also installs the npm package mujoco-js (MuJoCo 3.x) into the build
@@ -28,6 +30,8 @@ packages=(
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# The browser test renders report.html in headless Chromium; only the test job needs it.
+[ "$job" = "test" ] && packages+=(chromium)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -74,9 +78,11 @@ humsynth="build/$preset/app/humsynth"
 case "$job" in
   demo)
     "$humsynth" --version
-    "$humsynth" self-check
-    "$humsynth" generate --motion walk --noise 1 --gaps 0.02 -o build/demo
-    "$humsynth" inspect build/demo/capture.c3d
+    "$humsynth" demo -o build/demo
+    echo
+    echo "setup: open the report in a browser: file://$(pwd)/build/demo/report.html"
+    echo "setup: the avatar in MuJoCo's viewer: mujoco-simulate build/demo/scene.xml" \
+      "(Debian package libmujoco-samples)"
     ;;
   test)
     ctest --preset "$preset" --parallel "$(nproc)"
