@@ -24,19 +24,20 @@ std::string Quoted(const std::string& cell) {
   return quoted + "\"";
 }
 
-std::vector<std::string> Cells(const BatchRow& row) {
+// `decimals`: 3 in the CSV (a micrometre, for scripts), 1 on the page (for reading).
+std::vector<std::string> Cells(const BatchRow& row, int decimals) {
   const ChainSummary& all = row.summary.overall;
   const bool s = row.has_summary;
   return {row.capture.path,
           row.capture.name,
           row.status,
           row.reason,
-          s ? Number(1e3 * all.joint_pos_rms_m, 3) : "",
-          s ? Number(kDeg * all.joint_rot_rms_rad, 3) : "",
-          s ? Number(1e3 * all.kinematic_pos_rms_m, 3) : "",
-          s ? Number(1e3 * all.dynamic_pos_rms_m, 3) : "",
-          s ? Number(kDeg * all.dynamic_rot_rms_rad, 3) : "",
-          s ? Number(row.summary.seconds, 2) : "",
+          s ? Number(1e3 * all.joint_pos_rms_m, decimals) : "",
+          s ? Number(kDeg * all.joint_rot_rms_rad, decimals) : "",
+          s ? Number(1e3 * all.kinematic_pos_rms_m, decimals) : "",
+          s ? Number(1e3 * all.dynamic_pos_rms_m, decimals) : "",
+          s ? Number(kDeg * all.dynamic_rot_rms_rad, decimals) : "",
+          s ? Number(row.summary.seconds, decimals > 1 ? 2 : 1) : "",
           s ? row.capture.name + "/report.html" : ""};
 }
 
@@ -47,7 +48,7 @@ std::string BatchSummaryCsv(const std::vector<BatchRow>& rows) {
       "capture,name,status,reason,joint_pos_rms_mm,joint_rot_rms_deg,kinematic_pos_rms_mm,"
       "dynamic_pos_rms_mm,dynamic_rot_rms_deg,seconds,report\n";
   for (const BatchRow& row : rows) {
-    const std::vector<std::string> cells = Cells(row);
+    const std::vector<std::string> cells = Cells(row, 3);
     for (std::size_t c = 0; c < cells.size(); ++c) csv += (c ? "," : "") + Quoted(cells[c]);
     csv += "\n";
   }
@@ -72,7 +73,7 @@ std::string BatchIndexHtml(const std::vector<BatchRow>& rows, const std::string&
   std::vector<std::vector<std::string>> table;
   std::vector<std::string> links;
   for (const BatchRow& row : rows) {
-    std::vector<std::string> cells = Cells(row);
+    std::vector<std::string> cells = Cells(row, 1);
     links.push_back(cells.back());
     cells.pop_back();
     cells.erase(cells.begin());  // the path is long; the name says which

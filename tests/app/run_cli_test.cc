@@ -24,6 +24,8 @@ using humsynth::testing::RunHumsynth;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
+// The captures here are 30-40 frames: the sanitizer suite runs them through the -O0 program, where
+// each run costs seconds; what they check (folders, exit codes, messages) needs no more.
 fs::path FreshDir(const std::string& name) {
   const fs::path dir = fs::path("/tmp") / ("humsynth_run_cli_test_" + name);
   fs::remove_all(dir);
@@ -68,7 +70,7 @@ TEST(CliRun, EveryCommandHasHelp) {
 TEST(CliRun, DemoWritesTheWholeFolderAndSaysWhereTheReportIs) {
   const fs::path root = FreshDir("demo");
   const fs::path dir = root / "demo";
-  const CommandResult run = RunHumsynth("demo --frames 120 -o " + dir.string());
+  const CommandResult run = RunHumsynth("demo --frames 40 -o " + dir.string());
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr(dir.string() + "/report.html"));
   EXPECT_THAT(run.output, HasSubstr("mujoco-simulate " + dir.string() + "/scene.xml"));
@@ -82,14 +84,14 @@ TEST(CliRun, DemoWritesTheWholeFolderAndSaysWhereTheReportIs) {
   EXPECT_THAT(Read(dir / "skeleton.json"), HasSubstr(dir.string() + "/performer/capture.c3d"));
   EXPECT_TRUE(OnlyEntries(root, {"demo"}));
   // A demo is made to be rerun: the folder is replaced, whole.
-  ASSERT_EQ(RunHumsynth("demo --frames 60 -o " + dir.string()).status, 0);
+  ASSERT_EQ(RunHumsynth("demo --frames 30 -o " + dir.string()).status, 0);
   EXPECT_THAT(Read(dir / "run.json"), HasSubstr("\"status\": \"ok\""));
   EXPECT_TRUE(OnlyEntries(root, {"demo"}));
 }
 
 TEST(CliRun, RefusesAnExistingFolderUnlessForcedAndLeavesNothingOnBadInput) {
   const fs::path root = FreshDir("run");
-  ASSERT_EQ(RunHumsynth("generate --frames 60 -o " + (root / "in").string()).status, 0);
+  ASSERT_EQ(RunHumsynth("generate --frames 30 -o " + (root / "in").string()).status, 0);
   const std::string capture = (root / "in" / "capture.trc").string();
   const fs::path out = root / "out";
   fs::create_directories(out);
@@ -116,7 +118,7 @@ TEST(CliRun, RefusesAnExistingFolderUnlessForcedAndLeavesNothingOnBadInput) {
 TEST(CliBatch, RunsEachCaptureInItsOwnFolderReportsTheBadOneAndSkipsWhatIsDone) {
   const fs::path root = FreshDir("batch");
   for (const char* seed : {"1", "2"}) {
-    ASSERT_EQ(RunHumsynth(std::string("generate --frames 60 --seed ") + seed + " -o " +
+    ASSERT_EQ(RunHumsynth(std::string("generate --frames 30 --seed ") + seed + " -o " +
                           (root / ("p" + std::string(seed))).string())
                   .status,
               0);
@@ -140,6 +142,8 @@ TEST(CliBatch, RunsEachCaptureInItsOwnFolderReportsTheBadOneAndSkipsWhatIsDone) 
   EXPECT_THAT(csv, HasSubstr("p2_capture_2,failed,"));
   EXPECT_THAT(csv, HasSubstr("marker set 'cmu'"));  // the capture's own option was used
   EXPECT_TRUE(fs::exists(out / "p1_capture" / "report.html"));
+  // batch's --mode reached the child run: no dynamic replay.
+  EXPECT_THAT(Read(out / "p1_capture" / "tracking.json"), Not(HasSubstr("\"dynamic\"")));
   EXPECT_FALSE(fs::exists(out / "broken"));
   EXPECT_THAT(Read(out / "index.html"), HasSubstr("<a href=\"p1_capture/report.html\">"));
   // Rerun: the complete ones are skipped, the failed ones tried again.
@@ -152,7 +156,7 @@ TEST(CliBatch, RunsEachCaptureInItsOwnFolderReportsTheBadOneAndSkipsWhatIsDone) 
 
 TEST(CliBatch, ShardsSplitTheListByPositionCountedFromZero) {
   const fs::path root = FreshDir("shard");
-  ASSERT_EQ(RunHumsynth("generate --frames 60 -o " + (root / "p").string()).status, 0);
+  ASSERT_EQ(RunHumsynth("generate --frames 30 -o " + (root / "p").string()).status, 0);
   const std::string c3d = (root / "p" / "capture.c3d").string();
   const std::string trc = (root / "p" / "capture.trc").string();
   const fs::path out = root / "out";

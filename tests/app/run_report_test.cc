@@ -34,7 +34,7 @@ const std::string kPixelPng(
     "\x45\x4e\x44\xae\x42\x60\x82",
     68);
 
-// One synthesis and replay of a short generated walk, shared by the tests (about 0.3 s).
+// One synthesis and replay of a short generated walk, shared by the tests (0.1 s in release).
 class RunReportTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -43,7 +43,8 @@ class RunReportTest : public ::testing::Test {
                         ("run_report_test_" + std::to_string(getpid())));
     fs::remove_all(*dir_);
     synth::PerformerOptions performer;
-    performer.frames = 90;
+    performer.frames =
+        40;  // each test's process repeats this; under -O0 sanitizers ~1 s / 10 frames
     performer.noise_mm = 0.5;
     synth::WritePerformer(synth::GeneratePerformer(performer), (*dir_ / "in").string());
     SynthOptions options;
@@ -102,7 +103,7 @@ TEST_F(RunReportTest, HoldsEverySectionAndItsPlots) {
   // The skeleton table: a row per joint (14 with the rigid lumbar), naming type and chain.
   EXPECT_THAT(html, HasSubstr("<td>knee_l</td><td>T</td><td>thigh_l → shank_l</td>"));
   EXPECT_THAT(html, HasSubstr("<td>marker set</td><td>generated</td>"));
-  EXPECT_THAT(html, HasSubstr("<td>frames</td><td>90</td>"));
+  EXPECT_THAT(html, HasSubstr("<td>frames</td><td>40</td>"));
 }
 
 TEST_F(RunReportTest, PicturesAreEmbeddedOnlyWhenGiven) {

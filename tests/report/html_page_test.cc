@@ -92,5 +92,24 @@ TEST(HtmlPage, RefusesWhatWouldBreakThePage) {
   EXPECT_TRUE(Elements(doc, "figure").empty());
 }
 
+TEST(HtmlPage, LinksTableCellsToFilesBesideThePageOnly) {
+  HtmlPage page("batch");
+  page.AddTable({"name", "status"}, {{"walk & run", "ok"}, {"bad", "failed"}},
+                {"walk/report.html?x=1&y=2", ""}, 0);
+  tinyxml2::XMLDocument doc;
+  ASSERT_TRUE(ParsesAsXml(page.Render(), doc));
+  const auto links = Elements(doc, "a");
+  ASSERT_EQ(links.size(), 1u);  // an empty link leaves the cell plain text
+  EXPECT_STREQ(links[0]->Attribute("href"), "walk/report.html?x=1&y=2");
+  EXPECT_STREQ(links[0]->GetText(), "walk & run");
+  for (const char* bad : {"javascript:alert(1)", "https://example.com/x", "/etc/passwd"}) {
+    SCOPED_TRACE(bad);
+    EXPECT_THROW(page.AddTable({"name"}, {{"x"}}, {bad}, 0), std::invalid_argument);
+  }
+  EXPECT_THROW(page.AddTable({"name"}, {{"x"}}, {}, 0), std::invalid_argument);
+  EXPECT_THROW(page.AddTable({"name"}, {{"x"}}, {"x.html"}, 1), std::invalid_argument);
+  EXPECT_EQ(Elements(doc, "table").size(), 1u);
+}
+
 }  // namespace
 }  // namespace humsynth::report
