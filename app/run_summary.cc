@@ -3,6 +3,7 @@
 #include <humsynth/synth/atomic_file.h>
 #include <humsynth/synth/input_error.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
