@@ -10,7 +10,8 @@ namespace humsynth::app {
 
 RunSummary RunDemo(const DemoOptions& options, std::ostream& out, std::ostream& err) {
   options.performer.Validate();
-  StagingFolder staging(options.run.output, /*replace=*/true);
+  // A demo replaces its earlier output, including the performer an older setup.sh generated there.
+  StagingFolder staging(options.run.output, /*replace=*/true, {"run.json", "truth.json"});
   const std::string performer_dir = (staging.path() / "performer").string();
   if (options.run.progress)
     err << "generating a performer into " << options.run.output << "/performer\n";

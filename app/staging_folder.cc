@@ -20,9 +20,14 @@ fs::path Sibling(const fs::path& dir, const std::string& suffix) {
 
 }  // namespace
 
-StagingFolder::StagingFolder(fs::path dir, bool replace) : replace_(replace) {
+StagingFolder::StagingFolder(fs::path dir, bool replace, const std::vector<std::string>& ours)
+    : replace_(replace) {
   if (!dir.has_filename()) dir = dir.parent_path();
   target_ = dir;
+  const std::string name = target_.filename().string();
+  if (name.empty() || name == "." || name == "..") {
+    throw InputError("-o " + target_.string() + ": name the output folder itself, e.g. out/trial");
+  }
   if (fs::exists(target_)) {
     if (!fs::is_directory(target_)) {
       throw InputError(target_.string() + ": exists and is not a folder; choose another -o");
@@ -30,6 +35,13 @@ StagingFolder::StagingFolder(fs::path dir, bool replace) : replace_(replace) {
     if (!replace_) {
       throw InputError(target_.string() +
                        ": already exists; pass --force to replace it, or choose another -o");
+    }
+    bool written_by_us = fs::is_empty(target_);
+    for (const std::string& file : ours) written_by_us |= fs::exists(target_ / file);
+    if (!written_by_us) {
+      throw InputError(target_.string() + ": exists and holds no " + ours.front() +
+                       ", so humsynth did not write it; it replaces only its own outputs: remove "
+                       "the folder yourself or choose another -o");
     }
   }
   staging_ = Sibling(target_, ".tmp-" + std::to_string(getpid()));

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace humsynth::app {
 
@@ -12,8 +14,11 @@ namespace humsynth::app {
 class StagingFolder {
  public:
   /// Throws InputError when `dir` exists and `replace` is false (saying to pass --force or to
-  /// choose another folder), or when `dir` exists and is not a folder.
-  StagingFolder(std::filesystem::path dir, bool replace);
+  /// choose another folder), when `dir` exists and is not a folder, when it is named "." or "..",
+  /// and, even with `replace`, when it is neither empty nor holds one of `ours` (the files that
+  /// show humsynth wrote it): --force replaces an earlier output, never a folder of the user's.
+  StagingFolder(std::filesystem::path dir, bool replace,
+                const std::vector<std::string>& ours = {"run.json"});
   ~StagingFolder();
   StagingFolder(const StagingFolder&) = delete;
   StagingFolder& operator=(const StagingFolder&) = delete;

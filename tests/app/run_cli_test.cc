@@ -93,18 +93,21 @@ TEST(CliRun, RefusesAnExistingFolderUnlessForcedAndLeavesNothingOnBadInput) {
   const fs::path root = FreshDir("run");
   ASSERT_EQ(RunHumsynth("generate --frames 30 -o " + (root / "in").string()).status, 0);
   const std::string capture = (root / "in" / "capture.trc").string();
-  const fs::path out = root / "out";
-  fs::create_directories(out);
-  std::ofstream(out / "mine.txt") << "keep";
-  ExpectBadInput("run " + capture + " -o " + out.string(), "pass --force");
-  EXPECT_TRUE(fs::exists(out / "mine.txt"));
+  const fs::path mine = root / "mine";
+  fs::create_directories(mine);
+  std::ofstream(mine / "notes.txt") << "keep";
+  ExpectBadInput("run " + capture + " -o " + mine.string(), "pass --force");
+  ExpectBadInput("run " + capture + " --force -o " + mine.string(), "holds no run.json");
+  EXPECT_TRUE(fs::exists(mine / "notes.txt"));  // --force replaces only humsynth's own outputs
 
+  const fs::path out = root / "out";
+  ASSERT_EQ(RunHumsynth("run " + capture + " --mode dynamic -o " + out.string()).status, 0);
+  ExpectBadInput("run " + capture + " -o " + out.string(), "pass --force");
   const CommandResult forced =
       RunHumsynth("run " + capture + " --force --mode kinematic -o " + out.string());
   ASSERT_EQ(forced.status, 0) << forced.output;
-  EXPECT_FALSE(fs::exists(out / "mine.txt"));
   EXPECT_TRUE(fs::exists(out / "report.html"));
-  EXPECT_THAT(Read(out / "tracking.json"), Not(HasSubstr("\"dynamic\"")));  // replay's --mode
+  EXPECT_THAT(Read(out / "tracking.json"), Not(HasSubstr("\"dynamic\"")));  // replaced whole
 
   std::ofstream(root / "bad.trc") << "PathFileType\t4\t(X/Y/Z)\tbad.trc\nnot a header\n";
   ExpectBadInput("run " + (root / "bad.trc").string() + " -o " + (root / "bad").string(),
@@ -112,7 +115,7 @@ TEST(CliRun, RefusesAnExistingFolderUnlessForcedAndLeavesNothingOnBadInput) {
   ExpectBadInput("run " + (root / "absent.c3d").string() + " -o " + (root / "bad").string(),
                  "absent.c3d");
   ExpectBadInput("run " + capture + " --mode sideways -o " + (root / "bad").string(), "--mode");
-  EXPECT_TRUE(OnlyEntries(root, {"in", "out", "bad.trc"}));  // no bad/, no bad.tmp-<pid>/
+  EXPECT_TRUE(OnlyEntries(root, {"in", "mine", "out", "bad.trc"}));  // no bad/, no bad.tmp-<pid>/
 }
 
 TEST(CliBatch, RunsEachCaptureInItsOwnFolderReportsTheBadOneAndSkipsWhatIsDone) {

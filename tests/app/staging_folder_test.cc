@@ -53,6 +53,7 @@ TEST(StagingFolder, AFailedRunLeavesNeitherFolderNorStaging) {
 TEST(StagingFolder, AnExistingFolderNeedsForceAndIsThenReplacedWhole) {
   const fs::path dir = FreshDir("force");
   fs::create_directories(dir);
+  synth::WriteFileAtomically((dir / "run.json").string(), "{}");  // an earlier run's
   synth::WriteFileAtomically((dir / "old.txt").string(), "old");
   try {
     StagingFolder refused(dir, false);
@@ -67,6 +68,24 @@ TEST(StagingFolder, AnExistingFolderNeedsForceAndIsThenReplacedWhole) {
   staging.Commit();
   EXPECT_TRUE(fs::exists(dir / "new.txt"));
   EXPECT_FALSE(fs::exists(dir / "old.txt"));  // replaced, not merged
+}
+
+TEST(StagingFolder, ForceNeverReplacesAFolderHumsynthDidNotWrite) {
+  const fs::path dir = FreshDir("users");
+  fs::create_directories(dir);
+  synth::WriteFileAtomically((dir / "thesis.tex").string(), "years of work");
+  try {
+    StagingFolder refused(dir, true);
+    ADD_FAILURE() << "a user's folder was accepted for replacing";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("holds no run.json"));
+  }
+  EXPECT_TRUE(fs::exists(dir / "thesis.tex"));
+  EXPECT_NO_THROW(StagingFolder(dir, true, {"run.json", "thesis.tex"}));  // the caller's marks
+  fs::remove(dir / "thesis.tex");
+  EXPECT_NO_THROW(StagingFolder(dir, true));  // an empty folder is fine
+  EXPECT_THROW(StagingFolder(".", true), InputError);
+  EXPECT_THROW(StagingFolder("out/..", true), InputError);
 }
 
 }  // namespace
