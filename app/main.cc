@@ -139,7 +139,9 @@ int main(int argc, char** argv) {
       ->add_option("-o,--output", run.output,
                    "output folder; it appears whole when the run succeeds, never half-written")
       ->required();
-  run_cmd->add_flag("--force", run.force, "replace the output folder if it exists");
+  run_cmd->add_flag(
+      "--force", run.force,
+      "replace the output folder if it exists and humsynth wrote it (holds run.json)");
   run_cmd->add_flag("--quiet", run_quiet,
                     "no progress lines (none either when stderr is no "
                     "terminal)");
