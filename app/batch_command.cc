@@ -4,6 +4,7 @@
 #include <humsynth/synth/input_error.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -51,7 +52,14 @@ std::vector<BatchCapture> ReadCaptures(const BatchOptions& options) {
       const std::string text = Trimmed(line.substr(0, line.find('#')));
       if (text.empty()) continue;
       BatchCapture capture = ParseBatchCapture(text, options.list + ":" + std::to_string(number));
-      // A relative path in a list is relative to the list, so the list can travel with the data.
+      // A relative path in a list is relative to the list, so the list can travel with the data;
+      // so is a marker-set file (a value with a '/' or ending in .json, not a built-in name).
+      const std::string& m = capture.markerset;
+      const bool markerset_file = m.find('/') != std::string::npos ||
+                                  (m.size() > 5 && m.compare(m.size() - 5, 5, ".json") == 0);
+      if (markerset_file && fs::path(m).is_relative()) {
+        capture.markerset = (fs::path(options.list).parent_path() / m).lexically_normal().string();
+      }
       if (fs::path(capture.path).is_relative()) {
         capture.path =
             (fs::path(options.list).parent_path() / capture.path).lexically_normal().string();
@@ -94,10 +102,19 @@ BatchRow RowOf(const BatchCapture& capture, const fs::path& dir) {
 
 BatchCapture ParseBatchCapture(const std::string& argument, const std::string& where) {
   BatchCapture capture;
-  // Options follow the path as ":key=value"; a path may itself hold ':' elsewhere.
+  // Options follow the path as ":key=value" (a word, then '='); a path may hold ':' elsewhere.
   std::size_t start = std::string::npos;
-  for (const char* key : {":markerset=", ":up="}) {
-    start = std::min(start, argument.find(key));
+  for (std::size_t colon = argument.find(':'); colon != std::string::npos;
+       colon = argument.find(':', colon + 1)) {
+    std::size_t end = colon + 1;
+    while (end < argument.size() &&
+           (std::isalpha(static_cast<unsigned char>(argument[end])) || argument[end] == '_')) {
+      ++end;
+    }
+    if (end > colon + 1 && end < argument.size() && argument[end] == '=') {
+      start = colon;
+      break;
+    }
   }
   capture.path = argument.substr(0, start);
   if (capture.path.empty()) throw InputError(where + ": '" + argument + "' names no file");

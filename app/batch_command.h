@@ -36,7 +36,9 @@ Shard ParseShard(const std::string& text);
 
 struct BatchOptions {
   std::vector<std::string> captures;  ///< arguments as ParseBatchCapture reads them
-  std::string list;                   ///< a file with one capture argument per line ('#' comments)
+  /// A file with one capture argument per line ('#' comments); relative capture paths and
+  /// marker-set files in it are relative to the file.
+  std::string list;
   std::string output;
   int jobs = 1;
   std::string shard;  ///< "I/N", empty: every capture

@@ -30,7 +30,8 @@ TEST(BatchCapture, ReadsMarkerSetAndUpAxisAfterThePath) {
 }
 
 TEST(BatchCapture, RefusesUnknownKeysAndBadAxesNamingTheArgument) {
-  for (const char* bad : {"a.c3d:up=w", "a.c3d:markerset=", ":up=z", "a.c3d:up=z:colour=red"}) {
+  for (const char* bad :
+       {"a.c3d:up=w", "a.c3d:markerset=", ":up=z", "a.c3d:up=z:colour=red", "b.c3d:colour=red"}) {
     SCOPED_TRACE(bad);
     try {
       ParseBatchCapture(bad, "list.txt:7");

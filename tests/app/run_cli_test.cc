@@ -176,6 +176,30 @@ TEST(CliBatch, ShardsSplitTheListByPositionCountedFromZero) {
   ExpectBadInput("batch " + c3d + ":up=w -o " + out.string(), ":up=w");
 }
 
+TEST(CliBatch, ReadsAListWhosePathsAreRelativeToIt) {
+  const fs::path root = FreshDir("list");
+  ASSERT_EQ(RunHumsynth("generate --frames 30 -o " + (root / "lab" / "walk").string()).status, 0);
+  std::ofstream(root / "lab" / "library.txt")
+      << "# two views of one walk\n"
+      << "walk/capture.trc:up=y   # TRC's own convention, said explicitly\n"
+      << "\n"
+      << "walk/capture.c3d:markerset=walk/markerset.json\n";
+  const fs::path out = root / "out";
+  const CommandResult run = RunHumsynth("batch --list " + (root / "lab" / "library.txt").string() +
+                                        " --mode kinematic -o " + out.string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("2 of 2 captures have a report"));
+  const std::string csv = Read(out / "summary.csv");
+  EXPECT_THAT(csv,
+              HasSubstr((root / "lab" / "walk" / "capture.trc").string() + ",walk_capture,ok,"));
+  EXPECT_THAT(csv, HasSubstr("capture.c3d,walk_capture_2,ok,"));  // its marker-set file found
+  std::ofstream(root / "bad_list.txt") << "a.c3d\nb.c3d:colour=red\n";
+  ExpectBadInput("batch --list " + (root / "bad_list.txt").string() + " -o " + out.string(),
+                 "bad_list.txt:2");
+  ExpectBadInput("batch --list " + (root / "absent.txt").string() + " -o " + out.string(),
+                 "absent.txt");
+}
+
 // The bar: a batch over every capture of the shared library completes with a report or a
 // clear reason for each. 30-40 s with two jobs in release; skipped under the sanitizers (the
 // same code runs there on the generated captures above) and without ../shared.
