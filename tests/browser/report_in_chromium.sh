@@ -35,11 +35,17 @@ awk "BEGIN{exit !($seconds < 15)}"
 check $? "humsynth demo finished in under 15 s ($seconds s)"
 
 report="$work/demo/report.html"
-# --no-sandbox: CI runs as root in a container, where Chromium's sandbox cannot start.
+# --no-sandbox: CI runs as root in a container, where Chromium's sandbox cannot start. A profile
+# of its own per call: no state from the user's browser, and no hand-over to a Chromium already
+# running with the default profile (another test, the user's).
 browse() {  # browse URL LOG ARGS...
   url="$1"; log="$2"; shift 2
+  profile=$(mktemp -d "$work/profile.XXXXXX")
   timeout 120 "$chromium" --headless --disable-gpu --no-sandbox --no-first-run \
-    --enable-logging=stderr --v=0 "$@" "$url" 2> "$log"
+    --user-data-dir="$profile" --enable-logging=stderr --v=0 "$@" "$url" 2> "$log"
+  status=$?
+  rm -rf "$profile"
+  return $status
 }
 printf '<!DOCTYPE html><html><body></body></html>\n' > "$work/empty.html"
 browse "file://$work/empty.html" "$work/empty.log" --window-size=1280,2000 \
