@@ -123,7 +123,7 @@ TEST_F(RunReportTest, PicturesAreEmbeddedOnlyWhenGiven) {
   EXPECT_THROW(RunReportHtml(input), std::invalid_argument);
 }
 
-TEST_F(RunReportTest, RunIntoFolderWritesTheReportAndTheSummaryLast) {
+TEST_F(RunReportTest, RunIntoFolderWritesEveryFileOfTheRun) {
   const fs::path folder = *dir_ / "run";
   fs::create_directories(folder);
   RunOptions options;
