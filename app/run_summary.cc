@@ -116,7 +116,7 @@ std::string RunSummaryTable(const RunSummary& summary) {
   std::string text;
   char line[256];
   std::snprintf(line, sizeof line, "%-7s %6s %11s %11s %11s %11s %11s %8s\n", "chain", "joints",
-                "joint mm", "joint °", "kin mm", "dyn mm", "dyn °", "solve s");
+                "joint mm", "joint deg", "kin mm", "dyn mm", "dyn deg", "solve s");
   text += line;
   auto row = [&](const ChainSummary& c) {
     std::snprintf(line, sizeof line, "%-7s %6d %11.2f %11.2f %11.2f %11.2f %11.2f %8.2f\n",
