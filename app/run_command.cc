@@ -1,5 +1,7 @@
 #include "run_command.h"
 
+#include <humsynth/sim/image.h>
+#include <humsynth/sim/motion_pictures.h>
 #include <humsynth/synth/atomic_file.h>
 
 #include <chrono>
@@ -21,7 +23,7 @@ class Progress {
   }
 
  private:
-  static constexpr int kStages = 4;
+  static constexpr int kStages = 5;
   bool on_;
   std::ostream& err_;
 };
@@ -41,6 +43,36 @@ std::vector<std::string> NotesOf(const std::string& log) {
     }
   }
   return notes;
+}
+
+// The report's pictures: the avatar in its scene at a few moments and a strip of frames, the
+// captured segment frames drawn over it. Pictures are a view, not a result: a machine without GL
+// or a drawing that fails gets a note in the report, and the run goes on.
+std::vector<ReportPicture> Pictures(const fs::path& folder, const SynthRun& synthesized,
+                                    std::ostream& log) {
+  sim::ReplayFileNames files;
+  files.model = (folder / "scene.xml").string();
+  files.trajectory = (folder / "trajectory.csv").string();
+  files.segments = (folder / "segments.csv").string();
+  std::vector<ReportPicture> pictures;
+  try {
+    const sim::ModelPtr model = sim::LoadModelFromFile(files.model);
+    const sim::MotionPictures drawn = sim::RenderMotionPictures(
+        *model, synthesized.result.trajectory, synthesized.frames, sim::PictureOptions{}, files);
+    for (const std::string& note : drawn.notes) log << "render: " << note << "\n";
+    if (!drawn.rendered) {
+      log << "note: no pictures in the report: " << drawn.message << "\n";
+      return {};
+    }
+    for (const sim::Picture& picture : drawn.pictures) {
+      const std::vector<std::uint8_t> png = sim::EncodePng(picture.image);
+      pictures.push_back({picture.caption, picture.caption, std::string(png.begin(), png.end())});
+    }
+  } catch (const std::exception& e) {
+    log << "note: no pictures in the report: " << e.what() << "\n";
+    return {};
+  }
+  return pictures;
 }
 
 }  // namespace
@@ -64,7 +96,10 @@ RunSummary RunIntoFolder(const RunOptions& options, const fs::path& folder, std:
     progress.Stage(2, "replaying on the avatar in MuJoCo (" + replay.mode + ")");
     const std::vector<sim::ReplayRun> runs = ReplayDir(replay, log, log);
 
-    progress.Stage(3, "writing report.html");
+    progress.Stage(3, "drawing the avatar at a few moments (offscreen)");
+    std::vector<ReportPicture> pictures = Pictures(folder, synthesized, log);
+
+    progress.Stage(4, "writing report.html");
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const RunSummary summary = SummarizeRun(name, synthesized.result.skeleton, runs, seconds);
@@ -75,12 +110,12 @@ RunSummary RunIntoFolder(const RunOptions& options, const fs::path& folder, std:
     report.runs = &runs;
     report.summary = &summary;
     report.notes = NotesOf(log.str());
-    // report.pictures: offscreen renderings of the avatar go here when sim can render them.
+    report.pictures = std::move(pictures);
     synth::WriteFileAtomically((folder / "report.html").string(), RunReportHtml(report));
     synth::WriteFileAtomically((folder / "run.json").string(), RunSummaryJson(summary));
     log << RunSummaryTable(summary);
     synth::WriteFileAtomically((folder / "run.log").string(), log.str());
-    progress.Stage(4, "done");
+    progress.Stage(5, "done");
     return summary;
   } catch (...) {
     // The folder is about to vanish with its run.log: the messages are the user's clue.

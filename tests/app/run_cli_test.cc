@@ -76,7 +76,7 @@ TEST(CliRun, DemoWritesTheWholeFolderAndSaysWhereTheReportIs) {
   EXPECT_THAT(run.output, HasSubstr("mujoco-simulate " + dir.string() + "/scene.xml"));
   EXPECT_THAT(run.output, HasSubstr("arm_l"));
   EXPECT_THAT(run.output, Not(HasSubstr(".tmp-")));  // the user sees the final folder only
-  EXPECT_THAT(run.output, Not(HasSubstr("[1/4]")));  // no terminal: no progress lines
+  EXPECT_THAT(run.output, Not(HasSubstr("[1/5]")));  // no terminal: no progress lines
   for (const char* file : {"report.html", "run.json", "run.log", "skeleton.json", "avatar.xml",
                            "scene.xml", "tracking.csv", "tracking.json", "performer/capture.c3d"}) {
     EXPECT_TRUE(fs::exists(dir / file)) << file;

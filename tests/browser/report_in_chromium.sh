@@ -7,7 +7,7 @@
 #     page compresses to about 12 kB, the report's first screen to well over 100 kB),
 #   - Chromium logged no console message at all (the report has no script, so any message is an
 #     error: a blocked resource, a Content-Security-Policy violation, a parse error),
-#   - the DOM Chromium built holds the report's sections and its SVG plots.
+#   - the DOM Chromium built holds the report's sections, its SVG plots and the avatar's pictures.
 # Usage: report_in_chromium.sh HUMSYNTH WORK_DIR. Exit 77 (ctest: skipped) without chromium.
 set -u
 humsynth="$1"
@@ -89,4 +89,16 @@ for heading in "Capture" "Summary per chain" "Skeleton" "Tracking error over tim
 done
 grep -q '<td>knee_l</td>' "$work/dom.html"
 check $? "the skeleton table lists knee_l"
+# The avatar drawn offscreen: 4 moments and a strip, each an embedded PNG. A 640x480 picture of a
+# body on a floor compresses to tens of kilobytes; under 2,000 base64 characters is a blank one.
+images=$(grep -o '<img ' "$work/dom.html" | wc -l)
+[ "$images" -eq 5 ]
+check $? "the DOM holds the 5 pictures of the avatar (got $images)"
+[ "$images" -eq 5 ] || grep "no pictures" "$work/demo/run.log"
+shortest=$(grep -o 'data:image/png;base64,[A-Za-z0-9+/=]*' "$work/dom.html" |
+  awk '{ n = length($0) - 22; if (min == "" || n < min) min = n } END { print min + 0 }')
+[ "$shortest" -ge 2000 ]
+check $? "every picture holds an image: the shortest is $shortest base64 characters"
+grep -q '<h2>Pictures</h2>' "$work/dom.html"
+check $? "the DOM holds the section 'Pictures'"
 exit $fail
