@@ -73,6 +73,11 @@ void AddReplayOptions(CLI::App& command, ReplayCommandOptions& replay) {
                   "compensation) or inverse (also the inverse-dynamics torques)")
       ->check(CLI::IsMember({"none", "velocity", "inverse"}))
       ->capture_default_str();
+  command
+      .add_option("--max-feed-forward", replay.max_feed_forward_rad,
+                  "the most the feed-forward may move a servo's target, rad; beyond it (a jump "
+                  "in the trajectory) the hinge runs on its servo alone for that step")
+      ->capture_default_str();
 }
 
 }  // namespace humsynth::app

@@ -61,6 +61,7 @@ std::vector<sim::ReplayRun> ReplayDir(const ReplayCommandOptions& options, std::
   replay.gravity = options.gravity == "on";
   replay.timestep_s = options.timestep_s;
   replay.feed_forward = sim::ParseFeedForward(options.feed_forward, "--feed-forward");
+  replay.max_feed_forward_rad = options.max_feed_forward_rad;
   replay.Validate();
   std::vector<sim::ReplayMode> modes;
   if (options.mode == "both") {

@@ -15,6 +15,7 @@ struct ReplayCommandOptions {
   std::string gravity = "on";            ///< on or off
   double timestep_s = 0.0;               ///< 0: the model's own
   std::string feed_forward = "inverse";  ///< none, velocity or inverse
+  double max_feed_forward_rad = sim::ReplayOptions{}.max_feed_forward_rad;
   /// Print a progress line on `log` (the caller sets it when stderr is a terminal).
   bool progress = false;
   /// Where the progress line goes; nullptr: `log`.

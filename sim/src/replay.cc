@@ -357,7 +357,7 @@ void ReplayOptions::Validate() const {
                      std::to_string(timestep_s));
   }
   if (!(max_feed_forward_rad > 0.0)) {
-    throw InputError("the feed-forward limit must be a positive angle in rad, got " +
+    throw InputError("--max-feed-forward must be a positive angle in rad, got " +
                      std::to_string(max_feed_forward_rad));
   }
 }

@@ -183,6 +183,7 @@ TEST(Cli, ReplayWithoutItsFilesOrWithBadOptionsExitsWithTwo) {
   ExpectBadInput("replay " + dir, dir + "/avatar.xml");
   ExpectBadInput("replay " + dir + " --root floating", "--root");
   ExpectBadInput("replay " + dir + " --timestep -0.001", "--timestep");
+  ExpectBadInput("replay " + dir + " --max-feed-forward 0", "--max-feed-forward");
 }
 
 TEST(Cli, RenderIsHiddenAndSaysWhatIsMissing) {
