@@ -23,16 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using report::Elements;
+using report::kPixelPng;
 using report::ParsesAsXml;
 using ::testing::HasSubstr;
-
-// A 1 × 1 PNG, as in the report library's tests: the page checks the signature only.
-const std::string kPixelPng(
-    "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x01"
-    "\x00\x00\x00\x01\x08\x06\x00\x00\x00\x1f\x15\xc4\x89\x00\x00\x00\x0b\x49\x44\x41\x54"
-    "\x78\xda\x63\x60\x00\x02\x00\x00\x05\x00\x01\xe9\xfa\xdc\xd8\x00\x00\x00\x00\x49"
-    "\x45\x4e\x44\xae\x42\x60\x82",
-    68);
 
 // One synthesis and replay of a short generated walk, shared by the tests (0.1 s in release).
 class RunReportTest : public ::testing::Test {

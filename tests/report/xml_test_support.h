@@ -12,6 +12,15 @@
 
 namespace humsynth::report {
 
+/// A valid 1 × 1 transparent PNG (signature, IHDR, zlib IDAT, IEND, with their CRCs): pages
+/// check only the signature, but the pages built in tests should be ones a browser shows whole.
+inline const std::string kPixelPng(
+    "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x01"
+    "\x00\x00\x00\x01\x08\x06\x00\x00\x00\x1f\x15\xc4\x89\x00\x00\x00\x0b\x49\x44\x41\x54"
+    "\x78\xda\x63\x60\x00\x02\x00\x00\x05\x00\x01\xe9\xfa\xdc\xd8\x00\x00\x00\x00\x49"
+    "\x45\x4e\x44\xae\x42\x60\x82",
+    68);
+
 /// Parses `text` into `doc`; on failure the message carries tinyxml2's error (with its line).
 inline ::testing::AssertionResult ParsesAsXml(const std::string& text, tinyxml2::XMLDocument& doc) {
   if (doc.Parse(text.c_str(), text.size()) == tinyxml2::XML_SUCCESS) {
