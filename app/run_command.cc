@@ -5,7 +5,10 @@
 #include <humsynth/synth/atomic_file.h>
 
 #include <chrono>
+#include <cstdint>
+#include <exception>
 #include <sstream>
+#include <vector>
 
 #include "staging_folder.h"
 
