@@ -5,17 +5,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "number_text.h"
+
 namespace humsynth::app {
 namespace {
-
-constexpr double kDeg = 180.0 / M_PI;
-
-std::string Number(double value, int decimals) {
-  if (!std::isfinite(value)) return "";
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", decimals, value);
-  return text;
-}
 
 std::string Quoted(const std::string& cell) {
   if (cell.find_first_of(",\"\r\n") == std::string::npos) return cell;
@@ -32,12 +25,12 @@ std::vector<std::string> Cells(const BatchRow& row, int decimals) {
           row.capture.name,
           row.status,
           row.reason,
-          s ? Number(1e3 * all.joint_pos_rms_m, decimals) : "",
-          s ? Number(kDeg * all.joint_rot_rms_rad, decimals) : "",
-          s ? Number(1e3 * all.kinematic_pos_rms_m, decimals) : "",
-          s ? Number(1e3 * all.dynamic_pos_rms_m, decimals) : "",
-          s ? Number(kDeg * all.dynamic_rot_rms_rad, decimals) : "",
-          s ? Number(row.summary.seconds, decimals > 1 ? 2 : 1) : "",
+          s ? Fixed(1e3 * all.joint_pos_rms_m, decimals, "") : "",
+          s ? Fixed(kDeg * all.joint_rot_rms_rad, decimals, "") : "",
+          s ? Fixed(1e3 * all.kinematic_pos_rms_m, decimals, "") : "",
+          s ? Fixed(1e3 * all.dynamic_pos_rms_m, decimals, "") : "",
+          s ? Fixed(kDeg * all.dynamic_rot_rms_rad, decimals, "") : "",
+          s ? Fixed(row.summary.seconds, decimals > 1 ? 2 : 1, "") : "",
           s ? row.capture.name + "/report.html" : ""};
 }
 

@@ -12,22 +12,15 @@
 #include <stdexcept>
 
 #include "chain_groups.h"
+#include "number_text.h"
 
 namespace humsynth::app {
 namespace {
 
-constexpr double kDeg = 180.0 / M_PI;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A plot 720 px wide cannot show more than about one sample per pixel; more only grows the file
 // (a 4,000-frame capture would add 100 kB per plot).
 constexpr std::size_t kMaxPlotSamples = 800;
-
-std::string Fixed(double value, int decimals) {
-  if (!std::isfinite(value)) return "–";
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", decimals, value);
-  return text;
-}
 
 std::string Vec(const Eigen::Vector3d& v, int decimals) {
   return "(" + Fixed(v.x(), decimals) + ", " + Fixed(v.y(), decimals) + ", " +

@@ -11,12 +11,12 @@
 #include <nlohmann/json.hpp>
 
 #include "chain_groups.h"
+#include "number_text.h"
 
 namespace humsynth::app {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kDeg = 180.0 / M_PI;
 
 double Worse(double a, double b) {
   return std::isnan(a) ? b : (std::isnan(b) ? a : std::max(a, b));

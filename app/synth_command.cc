@@ -15,6 +15,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "number_text.h"
+
 namespace humsynth::app {
 namespace {
 
@@ -26,7 +28,6 @@ std::string Extension(const std::string& path) {
 
 // Each joint's uncertainty and the statements of what its motion could not determine.
 void LogObservability(const synth::Skeleton& skeleton, std::ostream& log) {
-  constexpr double kDeg = 180.0 / M_PI;
   char line[256];
   for (const synth::SkeletonJoint& j : skeleton.joints) {
     if (j.uncertainty) {

@@ -82,18 +82,15 @@ void SvgWriter::WithText(std::string_view tag, Attributes attributes, std::strin
   StartTag(tag, attributes);
   text_ += '>';
   text_ += EscapeXml(text);
-  text_ += "</";
-  text_ += tag;
-  text_ += ">\n";
+  Close(tag);
 }
 
 void SvgWriter::WithTooltip(std::string_view tag, Attributes attributes, std::string_view tooltip) {
   StartTag(tag, attributes);
   text_ += "><title>";
   text_ += EscapeXml(tooltip);
-  text_ += "</title></";
-  text_ += tag;
-  text_ += ">\n";
+  text_ += "</title>";
+  Close(tag);
 }
 
 std::string SvgWriter::Finish() && {
