@@ -19,6 +19,7 @@
 #include <limits>
 #include <sstream>
 
+#include "mjcf_export/mjcf_test_support.h"
 #include "support/test_support.h"
 
 namespace humsynth::mjcf {
@@ -99,13 +100,8 @@ TEST(DeLevaSegmentInertia, ThoraxCombinesUpperAndMiddleTrunk) {
 
 TEST(AvatarToMjcf, WritesDesignsElementsAndNoOptions) {
   tinyxml2::XMLDocument doc;
-  ASSERT_EQ(doc.Parse(AvatarToMjcf(Truth()).c_str()), tinyxml2::XML_SUCCESS);
-  const tinyxml2::XMLElement* root = doc.FirstChildElement("mujoco");
+  const tinyxml2::XMLElement* root = ParseMujocoRoot(AvatarToMjcf(Truth()), doc);
   ASSERT_NE(root, nullptr);
-  const tinyxml2::XMLElement* compiler = root->FirstChildElement("compiler");
-  ASSERT_NE(compiler, nullptr);
-  EXPECT_STREQ(compiler->Attribute("angle"), "radian");
-  EXPECT_STREQ(compiler->Attribute("autolimits"), "true");
   // The timestep, integrator and gravity belong to the replay and the scene.
   EXPECT_EQ(root->FirstChildElement("option"), nullptr);
   EXPECT_EQ(root->FirstChildElement("default"), nullptr);  // MUJOCO_NOTES: no actuator defaults

@@ -9,6 +9,7 @@
 #include <limits>
 #include <sstream>
 
+#include "mjcf_export/mjcf_test_support.h"
 #include "support/test_support.h"
 
 namespace humsynth::mjcf {
@@ -39,13 +40,8 @@ TEST(FormatNumber, RejectsNonFinite) {
 TEST(ChainToMjcf, WritesTheChainAsNestedBodiesWithItsHinges) {
   const synth::Chain arm = synth::ExampleLeftArm();
   tinyxml2::XMLDocument doc;
-  ASSERT_EQ(doc.Parse(ChainToMjcf(arm).c_str()), tinyxml2::XML_SUCCESS);
-  const tinyxml2::XMLElement* root = doc.FirstChildElement("mujoco");
+  const tinyxml2::XMLElement* root = ParseMujocoRoot(ChainToMjcf(arm), doc);
   ASSERT_NE(root, nullptr);
-  const tinyxml2::XMLElement* compiler = root->FirstChildElement("compiler");
-  ASSERT_NE(compiler, nullptr);
-  EXPECT_STREQ(compiler->Attribute("angle"), "radian");
-  EXPECT_STREQ(compiler->Attribute("autolimits"), "true");
 
   const tinyxml2::XMLElement* body =
       root->FirstChildElement("worldbody")->FirstChildElement("body");
