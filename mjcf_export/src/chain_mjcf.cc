@@ -1,8 +1,8 @@
 #include <humsynth/mjcf_export/chain_mjcf.h>
+#include <humsynth/synth/number_format.h>
 #include <tinyxml2.h>
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 namespace humsynth::mjcf {
@@ -18,9 +18,7 @@ std::string FormatNumber(double value) {
   if (!std::isfinite(value)) {
     throw std::invalid_argument("refusing to write a non-finite number into MJCF");
   }
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
+  return synth::FormatDouble(value);
 }
 
 std::vector<std::string> ChainLinkNames(const synth::Chain& chain,

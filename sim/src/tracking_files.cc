@@ -1,8 +1,8 @@
 #include <humsynth/sim/replay.h>
 #include <humsynth/synth/atomic_file.h>
+#include <humsynth/synth/number_format.h>
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -11,15 +11,6 @@ namespace humsynth::sim {
 namespace {
 
 using nlohmann::ordered_json;
-
-// 17 significant digits, as every humsynth file: enough to read back the same double.
-void AppendCell(std::string& row, double value) {
-  row += ',';
-  if (std::isnan(value)) return;
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  row += buffer;
-}
 
 ordered_json SummaryJson(const TrackingSummary& s) {
   return {{"pos_rms_m", s.pos_rms_m},
@@ -98,12 +89,12 @@ std::string TrackingCsv(const std::vector<ReplayRun>& runs) {
     const std::size_t n = targets.size();
     for (std::size_t f = 0; f < run.time_s.size(); ++f) {
       out += ReplayModeName(run.mode) + "," + std::to_string(f);
-      AppendCell(out, run.time_s[f]);
+      synth::AppendCsvCell(out, run.time_s[f]);
       for (std::size_t k = 0; k < n; ++k) {
         const synth::DisplacementError& e = run.errors[f * n + k];
-        AppendCell(out, e.position_m);
-        AppendCell(out, e.rotation_rad);
-        AppendCell(out, e.dq);
+        synth::AppendCsvCell(out, e.position_m);
+        synth::AppendCsvCell(out, e.rotation_rad);
+        synth::AppendCsvCell(out, e.dq);
       }
       out += '\n';
     }

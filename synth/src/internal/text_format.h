@@ -3,9 +3,8 @@
 // Small pieces every reader and writer of humsynth's text formats shares.
 
 #include <humsynth/synth/input_error.h>
+#include <humsynth/synth/number_format.h>
 
-#include <cmath>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -22,17 +21,9 @@ Json ParseJson(const std::string& text, const std::string& path) {
   }
 }
 
-/// `value` with 17 significant digits, enough to read back the same double.
-inline std::string FormatDouble(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
-}
-
-/// Appends ",value" to a CSV row; NaN (unknown) becomes an empty cell.
-inline void AppendCsvCell(std::string& row, double value) {
-  row += ',';
-  if (!std::isnan(value)) row += FormatDouble(value);
-}
+// The number formats are public (sim's files write them too); the readers and writers here have
+// always called them from this namespace.
+using synth::AppendCsvCell;
+using synth::FormatDouble;
 
 }  // namespace humsynth::synth::internal
