@@ -28,6 +28,7 @@ humsynth_add_library(synth
     src/joint_ik.cc
     src/joint_models.cc
     src/joint_observability.cc
+    src/joint_residual.cc
     src/joint_synthesis.cc
     src/reference_pose.cc
     src/marker_capture.cc
@@ -35,6 +36,7 @@ humsynth_add_library(synth
     src/marker_set.cc
     src/performer.cc
     src/performer_files.cc
+    src/projected_samples_cost.cc
     src/segment_fit.cc
     src/segments_csv_reader.cc
     src/skeleton.cc

@@ -16,6 +16,7 @@ humsynth_add_test(synth_test
     synth/joint_estimate_test.cc
     synth/joint_models_test.cc
     synth/joint_observability_test.cc
+    synth/joint_residual_test.cc
     synth/joint_synthesis_test.cc
     synth/marker_set_test.cc
     synth/performer_test.cc
@@ -28,6 +29,8 @@ humsynth_add_test(synth_test
     synth/trajectory_reader_test.cc
     synth/trc_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)
+# joint_residual_test is a white-box test of the synthesis' innermost kernel (synth/src/internal).
+target_include_directories(synth_test PRIVATE ${PROJECT_SOURCE_DIR}/synth/src)
 
 humsynth_add_test(mjcf_export_test
   SOURCES

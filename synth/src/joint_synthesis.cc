@@ -7,15 +7,23 @@
 #include <humsynth/synth/joint_synthesis.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <memory>
+
+#include "internal/projected_samples_cost.h"
 
 namespace humsynth::synth {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Samples per cost function of the projected problem: enough that Ceres' per-block bookkeeping
+// is spread thin, few enough that a block's Jacobian (8·64 × 13 doubles) stays in L1/L2 cache.
+constexpr std::size_t kProjectedSamplesPerBlock = 64;
 
 // The paper's residual for one sample: the 8 coefficients of J(θ) − X, with the dual part
 // multiplied by `dual_weight` (1 for the paper's metric).
@@ -190,13 +198,16 @@ Eigen::Matrix3d Cross(const Eigen::Vector3d& v) {
   return m;
 }
 
-// One residual block of the solved problem: its cost function (owned by the problem) and the
-// sample's angle block.
+// One fitted sample: its angles and its relative motion as fitted (local coordinates, signed).
 struct SampleBlock {
-  ceres::CostFunction* cost;
   double* theta;
-  DualQuaterniond data;  ///< the sample's relative motion as fitted (local coordinates, signed)
+  DualQuaterniond data;
 };
+
+// A sample's residual r, its derivative in the structure's ambient parameters (8 × ambient, in
+// StructureBlocks order) and in its own angles (8 × dof), at the solution; false if it fails.
+using SampleEvaluator = std::function<bool(std::size_t sample, Eigen::Matrix<double, 8, 1>* r,
+                                           Eigen::MatrixXd* j_ambient, Eigen::MatrixXd* j_a)>;
 
 // How a small world-frame displacement of the parent's or child's reference pose changes a
 // sample's data: X' = E_p*·X·E_c (a reference pose error right-multiplies every P_s^i). Columns:
@@ -239,11 +250,11 @@ struct StructureBlocks {
 // The covariance of the structure's tangent step with the angles eliminated (JointUncertainty).
 JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& structure,
                                     const std::vector<SampleBlock>& samples,
+                                    const SampleEvaluator& evaluate,
                                     const ceres::LossFunction* loss,
                                     const std::array<Eigen::Vector3d, 2>& axes_world,
                                     const Eigen::Vector3d& p_parent, const Eigen::Vector3d& p_child,
                                     double dual_weight) {
-  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   JointUncertainty out;
   const int dof = DegreesOfFreedom(type);
   const int ambient = static_cast<int>(structure.tangent.rows());
@@ -260,32 +271,17 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
   Eigen::MatrixXd reference = Eigen::MatrixXd::Zero(p, 12);
   Eigen::Matrix2d moments = Eigen::Matrix2d::Zero();
   Eigen::Vector2d observed = Eigen::Vector2d::Zero();
-  std::vector<RowMajor> jacobian_storage(structure.blocks.size() + 1);
   // Every term below is a sum over samples whose σ's need two digits, not sixteen: past
   // kUncertaintySamples an even subset stands for all of them, each term scaled by n / used.
   constexpr std::size_t kUncertaintySamples = 300;
   const std::size_t stride = std::max<std::size_t>(1, n / kUncertaintySamples);
   const double scale = static_cast<double>(n) / static_cast<double>((n + stride - 1) / stride);
+  Eigen::MatrixXd j_ambient(8, ambient), j_a(8, dof);
   for (std::size_t index = 0; index < n; index += stride) {
     const SampleBlock& sample = samples[index];
-    std::vector<const double*> parameters(structure.blocks.begin(), structure.blocks.end());
-    parameters.push_back(sample.theta);
-    std::vector<double*> jacobians;
-    for (std::size_t b = 0; b < structure.blocks.size(); ++b) {
-      jacobian_storage[b].resize(8, structure.sizes[b]);
-      jacobians.push_back(jacobian_storage[b].data());
-    }
-    jacobian_storage.back().resize(8, dof);
-    jacobians.push_back(jacobian_storage.back().data());
     Eigen::Matrix<double, 8, 1> r;
-    if (!sample.cost->Evaluate(parameters.data(), r.data(), jacobians.data())) continue;
-    Eigen::MatrixXd j_ambient(8, ambient);
-    for (std::size_t b = 0, column = 0; b < structure.blocks.size(); ++b) {
-      j_ambient.middleCols(column, structure.sizes[b]) = jacobian_storage[b];
-      column += structure.sizes[b];
-    }
+    if (!evaluate(index, &r, &j_ambient, &j_a)) continue;
     const Eigen::MatrixXd j_s = j_ambient * structure.tangent;
-    const Eigen::MatrixXd j_a = jacobian_storage.back();
     // A robust loss weighs each sample by ρ'(s) (the Gauss–Newton approximation Ceres uses).
     double weight = scale;
     const double squares = r.squaredNorm();
@@ -392,6 +388,9 @@ void JointSynthesisOptions::Validate() const {
   }
   if (!(loss_scale > 0)) throw InputError("--loss-scale must be positive");
   if (max_iterations < 1) throw InputError("--max-iterations must be at least 1");
+  if (solver != "projected" && solver != "blocks") {
+    throw InputError("--solver must be projected or blocks, got '" + solver + "'");
+  }
 }
 
 JointErrors MeasureJointErrors(const Joint& joint, const std::vector<double>& angles,
@@ -469,6 +468,15 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     }
     Joint local = initial.joint;  // the starting model, about the local origin
     local.center -= o;
+    const bool projected = options.solver == "projected";
+    internal::ProjectedSamples projection;
+    projection.fixed.type = type;
+    projection.fixed.dual_weight = dual_weight;
+    projection.fixed.across = across;
+    for (std::size_t k = 0; k < initial.joint.axes.size() && k < 3; ++k) {
+      projection.fixed.axes[k] = initial.joint.axes[k];
+    }
+    projection.angles = out.angles.data();
     std::vector<SampleBlock> samples;
     samples.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -481,6 +489,12 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       // With the offset model the reference sample, X = I by definition, is the one sample
       // without the reference frame's error, so it would pull the fit; its angles follow below.
       if (options.child_offset && motion.frames[i] == motion.reference_frame) continue;
+      samples.push_back({theta, x});
+      if (projected) {
+        projection.data.push_back(x.vector8());
+        projection.angle_offset.push_back(i * dof);
+        continue;
+      }
       switch (type) {
         case JointType::kSpherical: {
           auto* cost =
@@ -489,7 +503,6 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
                   {initial.joint.axes[0], initial.joint.axes[1], initial.joint.axes[2]},
                   dual_weight});
           problem.AddResidualBlock(cost, loss.get(), centre.data(), offset, theta);
-          samples.push_back({cost, theta, x});
           break;
         }
         case JointType::kUniversal: {
@@ -497,32 +510,64 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
               new UniversalResidual{
                   x.vector8(), {initial.joint.axes[0], initial.joint.axes[1]}, dual_weight});
           problem.AddResidualBlock(cost, loss.get(), centre.data(), rotation, offset, theta);
-          samples.push_back({cost, theta, x});
           break;
         }
         case JointType::kRevolute: {
           auto* cost = new ceres::AutoDiffCostFunction<RevoluteResidual, 8, 6, 6, 1>(
               new RevoluteResidual{x.vector8(), dual_weight, across});
           problem.AddResidualBlock(cost, loss.get(), line, offset, theta);
-          samples.push_back({cost, theta, x});
           break;
         }
         case JointType::kRigid:
           break;
       }
     }
+    // The structure's parameter blocks (the offset with all six parameters).
+    std::vector<double*> structure_blocks;
+    switch (type) {
+      case JointType::kSpherical:
+        structure_blocks = {centre.data(), offset};
+        break;
+      case JointType::kUniversal:
+        structure_blocks = {centre.data(), rotation, offset};
+        break;
+      case JointType::kRevolute:
+        structure_blocks = {line, offset};
+        break;
+      case JointType::kRigid:
+        break;
+    }
+    // The projected problem's blocks, in internal::StructureBlockSizes order: the offset holds
+    // only the parameters it uses, so it needs no manifold (whose Jacobian Ceres would multiply
+    // into every block's).
+    double used_offset[6] = {0, 0, 0, 0, 0, 0};
+    std::vector<double*> projected_blocks = structure_blocks;
+    if (!projected_blocks.empty()) projected_blocks.back() = used_offset;
+    if (projected) {
+      // Without a loss, runs of samples share a cost function (Ceres' cost per residual block,
+      // not the arithmetic, is what a block per sample would add); a robust loss must see each
+      // sample's residual alone, so it gets a block per sample.
+      const std::size_t run = loss ? 1 : kProjectedSamplesPerBlock;
+      for (std::size_t begin = 0; begin < projection.data.size(); begin += run) {
+        const std::size_t end = std::min(projection.data.size(), begin + run);
+        problem.AddResidualBlock(new internal::ProjectedSamplesCost(&projection, begin, end),
+                                 loss.get(), projected_blocks);
+      }
+    }
     if (type == JointType::kUniversal) {
       problem.SetManifold(rotation, new ceres::QuaternionManifold);
     }
     if (type == JointType::kRevolute) problem.SetManifold(line, new ceres::LineManifold<3>);
-    if (options.child_offset) {
+    if (!options.child_offset) {
+      problem.SetParameterBlockConstant(projected ? used_offset : offset);
+    } else if (!projected) {
       problem.SetManifold(offset, OffsetManifold(type));
-    } else {
-      problem.SetParameterBlockConstant(offset);
     }
 
     ceres::Solver::Options solver;
-    solver.linear_solver_type = ceres::DENSE_SCHUR;  // angles eliminated frame by frame
+    // The blocks' angles are eliminated frame by frame by the Schur complement; the projected
+    // problem has the structure alone, a handful of parameters.
+    solver.linear_solver_type = projected ? ceres::DENSE_NORMAL_CHOLESKY : ceres::DENSE_SCHUR;
     solver.max_num_iterations = options.max_iterations;
     solver.function_tolerance = 1e-9;
     solver.gradient_tolerance = 1e-14;
@@ -543,6 +588,17 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     out.report.initial_cost = summary.initial_cost;
     out.report.final_cost = summary.final_cost;
     out.report.message = summary.message;
+    internal::JointParameters at_solution = projection.fixed;
+    if (projected) {
+      internal::BindParameters(projected_blocks.data(), &at_solution);
+      std::copy(at_solution.offset, at_solution.offset + 6, offset);
+      // Ceres' last evaluation may have been a step it rejected: bring every sample's angles to
+      // the accepted structure.
+      for (std::size_t i = 0; i < projection.data.size(); ++i) {
+        internal::SolveSampleAngles(at_solution, projection.data[i],
+                                    out.angles.data() + projection.angle_offset[i]);
+      }
+    }
 
     switch (type) {
       case JointType::kSpherical:
@@ -649,8 +705,43 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     for (std::size_t k = 0; k < 2 && k < out.joint.axes.size(); ++k) {
       axes_world[k] = out.joint.axes[k];
     }
+    // The blocks' own cost functions, or the closed-form derivatives, at the solution.
+    std::vector<ceres::ResidualBlockId> residual_blocks;
+    problem.GetResidualBlocks(&residual_blocks);
+    const SampleEvaluator evaluate = [&](std::size_t index, Eigen::Matrix<double, 8, 1>* r,
+                                         Eigen::MatrixXd* j_ambient, Eigen::MatrixXd* j_a) {
+      const SampleBlock& sample = samples[index];
+      if (projected) {
+        internal::ResidualVector residual;
+        internal::AngleJacobian d_theta;
+        internal::StructureJacobian d_structure;
+        internal::EvaluateJointResidual(at_solution, sample.data.vector8(), sample.theta, &residual,
+                                        &d_theta, &d_structure);
+        *r = residual;
+        *j_ambient = d_structure.leftCols(j_ambient->cols());
+        *j_a = d_theta.leftCols(j_a->cols());
+        return true;
+      }
+      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+      const std::vector<int>& sizes = structure.sizes;
+      std::vector<RowMajor> storage;
+      std::vector<double*> jacobians;
+      std::vector<const double*> parameters(structure_blocks.begin(), structure_blocks.end());
+      parameters.push_back(sample.theta);
+      for (int size : sizes) storage.emplace_back(8, size);
+      storage.emplace_back(8, dof);
+      for (RowMajor& m : storage) jacobians.push_back(m.data());
+      const ceres::CostFunction* cost =
+          problem.GetCostFunctionForResidualBlock(residual_blocks[index]);
+      if (!cost->Evaluate(parameters.data(), r->data(), jacobians.data())) return false;
+      for (std::size_t b = 0, column = 0; b < sizes.size(); column += sizes[b], ++b) {
+        j_ambient->middleCols(column, sizes[b]) = storage[b];
+      }
+      *j_a = storage.back();
+      return true;
+    };
     out.uncertainty =
-        MeasureUncertainty(type, structure, samples, loss.get(), axes_world,
+        MeasureUncertainty(type, structure, samples, evaluate, loss.get(), axes_world,
                            motion.parent_origin - o, motion.child_origin - o, dual_weight);
   }
 

@@ -98,5 +98,43 @@ TEST(SolveJoint, ChildOffsetAbsorbsAConstantReferenceError) {
   EXPECT_LE(AxisAngle(kept.joint.axes[1], truth.axes[1]), 1.0 * kDeg + 1e-6);
 }
 
+TEST(SolveJoint, ProjectedAndBlockSolversReachOneOptimum) {
+  // Two solvers of one cost: the paper's shape (per-frame angle blocks, autodiff, Schur) and
+  // variable projection (closed-form derivatives). Each stops when the cost falls by less than
+  // 1e-9 of itself, which leaves it within sqrt(1e-9·m)·σ of the optimum for m residuals
+  // (cost − cost* = ½δᵀHδ against cost* ≈ ½σ_r²·m): 0.002σ here. So they must agree within
+  // 0.02σ of the uncertainty they report, and their final costs within 1e-8 of each other.
+  PerformerOptions options;
+  options.motion = PerformerMotion::kRom;
+  options.frames = 600;
+  options.noise_mm = 1.0;
+  const Performer p = GeneratePerformer(options);
+  const SegmentFrames frames = FitSegmentFrames(p.markers, p.marker_set);
+  JointSynthesisOptions blocks;
+  blocks.solver = "blocks";
+  for (const SkeletonJoint& truth : p.truth.joints) {
+    if (truth.type == JointType::kRigid) continue;
+    SCOPED_TRACE(truth.name);
+    const JointSolution fast = Solve(truth, frames);
+    const JointSolution paper = Solve(truth, frames, blocks);
+    ASSERT_TRUE(fast.report.converged) << fast.report.message;
+    ASSERT_TRUE(paper.report.converged) << paper.report.message;
+    const JointUncertainty& u = paper.uncertainty;
+    if (truth.type == JointType::kRevolute) {
+      EXPECT_LE(LineDistance(fast.joint.center, paper.joint.center, paper.joint.axes[0]),
+                0.02 * u.line_m);
+    } else {
+      EXPECT_LE((fast.joint.center - paper.joint.center).norm(), 0.02 * u.centre_m);
+    }
+    for (std::size_t k = 0; k < u.axes_rad.size(); ++k) {
+      EXPECT_LE(AxisAngle(fast.joint.axes[k], paper.joint.axes[k]), 0.02 * u.axes_rad[k]);
+    }
+    EXPECT_NEAR(fast.report.final_cost, paper.report.final_cost, 1e-8 * paper.report.final_cost);
+    // The same formula at (nearly) the same point: the σ's agree to their own rounding.
+    EXPECT_NEAR(fast.uncertainty.centre_m, u.centre_m, 1e-3 * u.centre_m);
+    EXPECT_NEAR(fast.uncertainty.line_m, u.line_m, 1e-3 * u.line_m);
+  }
+}
+
 }  // namespace
 }  // namespace humsynth::synth

@@ -1,9 +1,9 @@
 #pragma once
 
 /// One joint's design equations (the paper's Eq. (7)–(9)) solved by Levenberg–Marquardt with
-/// Ceres: the structure (centre, axes) as one parameter block and each frame's angles as their
-/// own block, so the Schur complement eliminates the angles and the cost grows linearly with the
-/// frames.
+/// Ceres: the structure (centre, axes) as parameter blocks and each frame's angles eliminated,
+/// either as their own blocks by the Schur complement or inside the cost (variable projection;
+/// see JointSynthesisOptions::solver), so the cost grows linearly with the frames.
 
 #include <humsynth/synth/joint_estimate.h>
 #include <humsynth/synth/skeleton.h>
@@ -32,6 +32,13 @@ struct JointSynthesisOptions {
   /// error of every sample's X (E_p*·X·E_c); K absorbs the child's share, which would otherwise
   /// tilt the fitted axes by degrees on small clusters. false = the paper's model X = J(θ).
   bool child_offset = true;
+  /// How Ceres sees the angles. "blocks": the paper's shape, each frame's angles a parameter
+  /// block of their own, eliminated by the Schur complement, derivatives by automatic
+  /// differentiation. "projected" (variable projection): Ceres sees the structure alone; each
+  /// frame's angles are solved inside the cost function and their share of the Jacobian is
+  /// projected out, which is the same elimination; derivatives in closed form. Both minimise the
+  /// same cost; "projected" takes a fraction of the time.
+  std::string solver = "projected";
 
   /// Throws InputError naming the bad option.
   void Validate() const;
