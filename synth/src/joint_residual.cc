@@ -229,10 +229,10 @@ void EvaluateJointResidual(const JointParameters& p, const ResidualVector& data,
   }
 }
 
-bool SolveSampleAngles(const JointParameters& parameters, const ResidualVector& data,
-                       double* theta) {
+bool SolveSampleAngles(const JointParameters& parameters, const ResidualVector& data, double* theta,
+                       ResidualVector* r_out, AngleJacobian* d_theta,
+                       StructureJacobian* d_structure, bool near) {
   const int dof = DegreesOfFreedom(parameters.type);
-  if (dof == 0) return true;
   // Gauss–Newton converges linearly at a rate set by the residual (≲1e-2 for capture data) and
   // quadratically on exact data. The ratio of two successive steps measures that rate, so the
   // error left after a step is about step × ratio; below 1e-10 rad it moves the reduced cost by
@@ -242,10 +242,22 @@ bool SolveSampleAngles(const JointParameters& parameters, const ResidualVector& 
   constexpr double kStepTolerance = 1e-7;
   constexpr int kMaxSteps = 30;
   ResidualVector r;
-  AngleJacobian j;
-  double previous = 0.0;
+  AngleJacobian own_j;
+  AngleJacobian& j = d_theta ? *d_theta : own_j;
+  if (dof == 0) {
+    if (r_out) EvaluateJointResidual(parameters, data, theta, r_out, &j, d_structure);
+    return true;
+  }
+  // The structure derivative is wanted only at the last step's start. A step is likely the
+  // last when the start was predicted to first order (`near`) or the previous step was under
+  // 1e-4 rad (at rates ≲1e-3 the next is then under the tolerance); a guess that turns out wrong
+  // costs one more evaluation at the end.
+  constexpr double kLikelyLast = 1e-4;
+  double previous = near ? 0.0 : 1.0;
   for (int step = 0; step < kMaxSteps; ++step) {
-    EvaluateJointResidual(parameters, data, theta, &r, &j, nullptr);
+    const bool last_chance = step + 1 == kMaxSteps;
+    const bool with_structure = r_out && d_structure && (previous < kLikelyLast || last_chance);
+    EvaluateJointResidual(parameters, data, theta, &r, &j, with_structure ? d_structure : nullptr);
     // The normal equations of at most three unknowns, by Cholesky (JᵀJ is positive definite:
     // the hinge derivatives are never parallel).
     Eigen::Vector3d delta = Eigen::Vector3d::Zero();
@@ -265,7 +277,16 @@ bool SolveSampleAngles(const JointParameters& parameters, const ResidualVector& 
     if (!delta.allFinite()) return false;
     for (int k = 0; k < dof; ++k) theta[k] += delta[k];
     const double size = delta.norm();  // (its unused entries are zero)
-    if (size < kStepTolerance || (step > 0 && size * size < kErrorLeft * previous)) break;
+    const bool done = size < kStepTolerance || (step > 0 && size * size < kErrorLeft * previous);
+    if (done || last_chance) {
+      if (!r_out) return true;
+      if (with_structure || !d_structure) {
+        *r_out = r + j.leftCols(dof) * delta.head(dof);
+      } else {
+        EvaluateJointResidual(parameters, data, theta, r_out, &j, d_structure);
+      }
+      return true;
+    }
     previous = size;
   }
   return true;

@@ -21,10 +21,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Samples per cost function of the projected problem: enough that Ceres' per-block bookkeeping
-// is spread thin, few enough that a block's Jacobian (8·64 × 13 doubles) stays in L1/L2 cache.
-constexpr std::size_t kProjectedSamplesPerBlock = 64;
-
 // The paper's residual for one sample: the 8 coefficients of J(θ) − X, with the dual part
 // multiplied by `dual_weight` (1 for the paper's metric).
 template <typename T>
@@ -276,12 +272,21 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
   constexpr std::size_t kUncertaintySamples = 300;
   const std::size_t stride = std::max<std::size_t>(1, n / kUncertaintySamples);
   const double scale = static_cast<double>(n) / static_cast<double>((n + stride - 1) / stride);
+  // Fixed-capacity matrices (at most T's 13 ambient and 12 tangent parameters, 3 angles) and
+  // lazy products: these sizes are below what heap matrices and blocked products pay off for.
+  using Rows8 = Eigen::Matrix<double, 8, Eigen::Dynamic, 0, 8, 13>;
+  using Tangent = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 13, 12>;
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+  const Tangent tangent = structure.tangent;
   Eigen::MatrixXd j_ambient(8, ambient), j_a(8, dof);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 12, 12> h_sum =
+      Eigen::MatrixXd::Zero(p, p);
+  Eigen::Matrix<double, Eigen::Dynamic, 12, 0, 12, 12> reference_sum = Eigen::MatrixXd::Zero(p, 12);
   for (std::size_t index = 0; index < n; index += stride) {
     const SampleBlock& sample = samples[index];
     Eigen::Matrix<double, 8, 1> r;
     if (!evaluate(index, &r, &j_ambient, &j_a)) continue;
-    const Eigen::MatrixXd j_s = j_ambient * structure.tangent;
+    const Rows8 j_s = Rows8(j_ambient).lazyProduct(tangent);
     // A robust loss weighs each sample by ρ'(s) (the Gauss–Newton approximation Ceres uses).
     double weight = scale;
     const double squares = r.squaredNorm();
@@ -291,15 +296,19 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
       weight = scale * rho[1];
     }
     weighted_squares += weight * squares;
-    // Q projects out what this sample's own angles absorb: JₛᵀQJₛ is its Schur complement term
-    // JₛᵀJₛ − JₛᵀJₐ(JₐᵀJₐ)⁺JₐᵀJₛ.
-    const Eigen::Matrix<double, 8, 8> q =
-        Eigen::Matrix<double, 8, 8>::Identity() -
-        j_a * PseudoInverse(j_a.transpose() * j_a) * j_a.transpose();
-    h += weight * (j_s.transpose() * q * j_s);
+    // Q = I − Jₐ(JₐᵀJₐ)⁻¹Jₐᵀ projects out what this sample's own angles absorb: JₛᵀQJₛ is its
+    // Schur complement term JₛᵀJₛ − JₛᵀJₐ(JₐᵀJₐ)⁻¹JₐᵀJₛ. (JₐᵀJₐ is never singular: the
+    // hinges' derivatives are independent whatever the motion.)
+    const Eigen::Matrix<double, 8, Eigen::Dynamic, 0, 8, 3> a = j_a;
+    const Small normal_inverse = Small(a.transpose().lazyProduct(a)).inverse();
+    auto project = [&](const auto& m) {
+      return (m - a.lazyProduct(normal_inverse.lazyProduct(a.transpose().lazyProduct(m)))).eval();
+    };
+    const Rows8 q_js = project(j_s);
+    h_sum.noalias() += weight * j_s.transpose().lazyProduct(q_js);
     const Eigen::Matrix<double, 8, 12> qg =
-        q * ReferenceSensitivity(sample.data, p_parent, p_child, dual_weight);
-    reference += weight * (j_s.transpose() * qg);
+        project(ReferenceSensitivity(sample.data, p_parent, p_child, dual_weight));
+    reference_sum.noalias() += weight * j_s.transpose().lazyProduct(qg);
     for (int part = 0; part < 2; ++part) {
       const Eigen::Matrix<double, 4, 12> rows = qg.middleRows<4>(4 * part);
       moments(part, 0) +=
@@ -309,6 +318,8 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
       observed[part] += weight * r.segment<4>(4 * part).squaredNorm();
     }
   }
+  h = h_sum;
+  reference = reference_sum;
   const double variance = weighted_squares / redundancy;
   if (structure.nuisance > 0) {
     // Marginalise the offset: H ← A − B·C⁺·Bᵀ and the reference term likewise, so what the
@@ -543,15 +554,17 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     double used_offset[6] = {0, 0, 0, 0, 0, 0};
     std::vector<double*> projected_blocks = structure_blocks;
     if (!projected_blocks.empty()) projected_blocks.back() = used_offset;
+    std::vector<internal::ProjectedSamplesCost*> projected_costs;  // (owned by `problem`)
     if (projected) {
-      // Without a loss, runs of samples share a cost function (Ceres' cost per residual block,
-      // not the arithmetic, is what a block per sample would add); a robust loss must see each
-      // sample's residual alone, so it gets a block per sample.
-      const std::size_t run = loss ? 1 : kProjectedSamplesPerBlock;
-      for (std::size_t begin = 0; begin < projection.data.size(); begin += run) {
-        const std::size_t end = std::min(projection.data.size(), begin + run);
-        problem.AddResidualBlock(new internal::ProjectedSamplesCost(&projection, begin, end),
-                                 loss.get(), projected_blocks);
+      // Without a loss, all samples share one cost function that hands Ceres their combined
+      // Gauss–Newton information (ProjectedSamplesCost, compressed); a robust loss must see
+      // each sample's residual alone, so it gets a block per sample.
+      const std::size_t count = projection.data.size();
+      const std::size_t run = loss ? 1 : std::max<std::size_t>(count, 1);
+      for (std::size_t begin = 0; begin < count; begin += run) {
+        projected_costs.push_back(new internal::ProjectedSamplesCost(
+            &projection, begin, std::min(count, begin + run), !loss));
+        problem.AddResidualBlock(projected_costs.back(), loss.get(), projected_blocks);
       }
     }
     if (type == JointType::kUniversal) {
@@ -594,9 +607,8 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       std::copy(at_solution.offset, at_solution.offset + 6, offset);
       // Ceres' last evaluation may have been a step it rejected: bring every sample's angles to
       // the accepted structure.
-      for (std::size_t i = 0; i < projection.data.size(); ++i) {
-        internal::SolveSampleAngles(at_solution, projection.data[i],
-                                    out.angles.data() + projection.angle_offset[i]);
+      for (const internal::ProjectedSamplesCost* cost : projected_costs) {
+        cost->SolveAnglesAt(projected_blocks.data());
       }
     }
 

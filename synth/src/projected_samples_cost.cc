@@ -1,20 +1,86 @@
 #include "internal/projected_samples_cost.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
 
 namespace humsynth::synth::internal {
 namespace {
 
-// J_s − Jθ·(JθᵀJθ)⁻¹·JθᵀJ_s for the first `Dof` angle columns. Lazy (coefficient-wise)
-// products: these sizes are below what Eigen's blocked matrix product pays off for.
-template <int Dof>
-void ProjectOutAngles(const AngleJacobian& j_theta, StructureJacobian* j_s) {
-  const Eigen::Matrix<double, 8, Dof> a = j_theta.leftCols<Dof>();
-  const Eigen::Matrix<double, Dof, Dof> normal = a.transpose().lazyProduct(a);
-  const Eigen::Matrix<double, Dof, kMaxAmbient> coupling = a.transpose().lazyProduct(*j_s);
-  const Eigen::Matrix<double, Dof, kMaxAmbient> solved = normal.llt().solve(coupling);
-  j_s->noalias() -= a.lazyProduct(solved);
+// What one pass over the samples needs (ProjectedSamplesCost::EvaluateSamples).
+struct SamplePass {
+  const JointParameters* parameters;
+  const ProjectedSamples* samples;
+  std::size_t begin, end;
+  const std::vector<int>* columns;  ///< the used columns of the structure derivative
+  bool predict;                     ///< start from the first-order prediction
+  const double* change;             ///< the parameters' change since `sensitivity` (used)
+  double* sensitivity;              ///< per sample, Dof × Pad
+  bool compressed;
+  double* residuals;  ///< uncompressed: 8 per sample
+  double* jacobian;   ///< uncompressed: 8 per sample × used, row-major
+};
+
+// The pass with every per-sample product fixed-size (vectorised): `Pad` is the used parameter
+// count rounded up to an even number (zero columns past it). Per sample: the angles by
+// Gauss–Newton from their prediction, then J − Jθ·(JθᵀJθ)⁻¹·JθᵀJ (the structure's Jacobian
+// with the angles' share projected out) and the angles' response −(JθᵀJθ)⁻¹·JθᵀJ for the next
+// prediction; compressed, the normal equations JᵀJ and Jᵀr are summed.
+template <int Dof, int Pad>
+bool RunSamples(const SamplePass& pass, Eigen::MatrixXd* normal_out, Eigen::VectorXd* gradient_out,
+                double* squares) {
+  using Jacobian = Eigen::Matrix<double, 8, Pad>;
+  using Response = Eigen::Matrix<double, Dof, Pad, Dof == 1 ? Eigen::RowMajor : Eigen::ColMajor>;
+  const int used = static_cast<int>(pass.columns->size());
+  Eigen::Matrix<double, Pad, 1> change = Eigen::Matrix<double, Pad, 1>::Zero();
+  if (pass.predict) {
+    for (int k = 0; k < used; ++k) change[k] = pass.change[k];
+  }
+  Eigen::Matrix<double, Pad, Pad> normal = Eigen::Matrix<double, Pad, Pad>::Zero();
+  Eigen::Matrix<double, Pad, 1> gradient = Eigen::Matrix<double, Pad, 1>::Zero();
+  ResidualVector r;
+  AngleJacobian j_theta;
+  StructureJacobian j_s;
+  Jacobian j = Jacobian::Zero();
+  *squares = 0.0;
+  for (std::size_t i = pass.begin; i < pass.end; ++i) {
+    double* theta = pass.samples->angles + pass.samples->angle_offset[i];
+    Eigen::Map<Response> response(pass.sensitivity + (i - pass.begin) * Dof * Pad);
+    if (pass.predict) {
+      const Eigen::Matrix<double, Dof, 1> step = response * change;
+      for (int k = 0; k < Dof; ++k) theta[k] += step[k];
+    }
+    if (!SolveSampleAngles(*pass.parameters, pass.samples->data[i], theta, &r, &j_theta, &j_s,
+                           pass.predict)) {
+      return false;
+    }
+    *squares += r.squaredNorm();
+    for (int k = 0; k < used; ++k) j.col(k) = j_s.col((*pass.columns)[k]);
+    const Eigen::Matrix<double, 8, Dof> a = j_theta.template leftCols<Dof>();
+    const Eigen::Matrix<double, Dof, Dof> inverse = a.transpose().lazyProduct(a).inverse();
+    const Response coupling = inverse.lazyProduct(a.transpose().lazyProduct(j));
+    j.noalias() -= a.lazyProduct(coupling);
+    response = -coupling;
+    const std::size_t row = 8 * (i - pass.begin);
+    if (pass.compressed) {
+      normal.noalias() += j.transpose().lazyProduct(j);
+      gradient.noalias() += j.transpose().lazyProduct(r);
+    } else {
+      Eigen::Map<ResidualVector>(pass.residuals + row) = r;
+      Eigen::Map<Eigen::Matrix<double, 8, Eigen::Dynamic, Eigen::RowMajor, 8, Pad>>(
+          pass.jacobian + row * used, 8, used) = j.leftCols(used);
+    }
+  }
+  *normal_out = normal.topLeftCorner(used, used);
+  *gradient_out = gradient.head(used);
+  return true;
 }
+
+// Eigenvalues of JᵀJ below this fraction of the largest are directions the samples do not
+// see at all (the ambient parameters a manifold holds fixed, like a line's point sliding along
+// it): rounding of a sum over thousands of samples is ~1e-16 of the largest.
+constexpr double kNullEigenvalue = 1e-14;
 
 }  // namespace
 
@@ -59,62 +125,162 @@ void BindParameters(const double* const* blocks, JointParameters* parameters) {
 }
 
 ProjectedSamplesCost::ProjectedSamplesCost(ProjectedSamples* samples, std::size_t begin,
-                                           std::size_t end)
-    : samples_(samples), begin_(begin), end_(end) {
-  set_num_residuals(static_cast<int>(8 * (end - begin)));
+                                           std::size_t end, bool compressed)
+    : samples_(samples), begin_(begin), end_(end), compressed_(compressed) {
   for (int size : StructureBlockSizes(samples->fixed.type)) {
     mutable_parameter_block_sizes()->push_back(size);
+    used_ += size;
   }
+  set_num_residuals(compressed ? used_ + 1 : static_cast<int>(8 * (end - begin)));
+}
+
+namespace {
+
+std::vector<double> Flatten(double const* const* parameters, const std::vector<int>& sizes) {
+  std::vector<double> flat;
+  for (std::size_t b = 0; b < sizes.size(); ++b) {
+    flat.insert(flat.end(), parameters[b], parameters[b] + sizes[b]);
+  }
+  return flat;
+}
+
+}  // namespace
+
+bool ProjectedSamplesCost::EvaluateSamples(const std::vector<double>& now, double* residuals,
+                                           double* jacobian) const {
+  JointParameters p = samples_->fixed;
+  const std::vector<int> sizes = StructureBlockSizes(p.type);
+  std::vector<const double*> blocks;
+  for (std::size_t b = 0, first = 0; b < sizes.size(); first += sizes[b], ++b) {
+    blocks.push_back(now.data() + first);
+  }
+  BindParameters(blocks.data(), &p);
+  const int dof = DegreesOfFreedom(p.type);
+  const int used = used_;
+  // The Jacobian's columns: the structure's ambient ones, then the offset's used ones.
+  std::vector<int> columns;
+  for (int k = 0; k < StructureAmbientSize(p.type); ++k) columns.push_back(k);
+  for (int k : OffsetParameters(p.type)) columns.push_back(StructureAmbientSize(p.type) + k);
+  const std::size_t count = end_ - begin_;
+  // The first-order prediction of each sample's angles at `now` (see sensitivity_).
+  const int pad = used + used % 2;
+  const std::size_t stride = static_cast<std::size_t>(dof) * pad;
+  const bool predict = sensitivity_.size() == count * stride && last_.size() == now.size();
+  std::vector<double> change(used, 0.0);
+  if (predict) {
+    for (int k = 0; k < used; ++k) change[k] = now[k] - last_[k];
+  } else {
+    sensitivity_.assign(count * stride, 0.0);
+  }
+  const SamplePass pass{&p,          samples_,  begin_,        end_,
+                        &columns,    predict,   change.data(), sensitivity_.data(),
+                        compressed_, residuals, jacobian};
+  Eigen::MatrixXd normal;
+  Eigen::VectorXd gradient;
+  double squares = 0.0;
+  bool ok = false;
+  switch (p.type) {
+    case JointType::kSpherical:
+      ok = RunSamples<3, 6>(pass, &normal, &gradient, &squares);
+      break;
+    case JointType::kUniversal:
+      ok = RunSamples<2, 12>(pass, &normal, &gradient, &squares);
+      break;
+    case JointType::kRevolute:
+      ok = RunSamples<1, 12>(pass, &normal, &gradient, &squares);
+      break;
+    case JointType::kRigid:
+      ok = true;
+      break;
+  }
+  if (!ok) return false;
+  if (!compressed_) return true;
+
+  // The samples' Gauss–Newton information in used + 1 numbers: a square root R of JᵀJ
+  // (RᵀR = JᵀJ), r̃ with Rᵀr̃ = Jᵀr, and one last residual carrying the rest of |r|², so the
+  // cost, the gradient and JᵀJ Levenberg–Marquardt works from are exactly the samples' own.
+  // (Once per evaluation, so heap-sized matrices cost nothing that shows.)
+  Eigen::Map<Eigen::VectorXd> out(residuals, used + 1);
+  out.setZero();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(normal);
+  const Eigen::VectorXd& lambda = eigen.eigenvalues();
+  const double floor = kNullEigenvalue * std::max(lambda.maxCoeff(), 0.0);
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> root(
+      jacobian, used + 1, used);
+  root.setZero();
+  for (int k = 0; k < used; ++k) {
+    if (!(lambda[k] > floor)) continue;
+    const double sqrt_lambda = std::sqrt(lambda[k]);
+    root.row(k) = sqrt_lambda * eigen.eigenvectors().col(k).transpose();
+    out[k] = eigen.eigenvectors().col(k).dot(gradient) / sqrt_lambda;
+  }
+  out[used] = std::sqrt(std::max(0.0, squares - out.head(used).squaredNorm()));
+  return true;
 }
 
 bool ProjectedSamplesCost::Evaluate(double const* const* parameters, double* residuals,
                                     double** jacobians) const {
-  JointParameters p = samples_->fixed;
-  BindParameters(parameters, &p);
-  const int dof = DegreesOfFreedom(p.type);
-  const std::vector<int> sizes = StructureBlockSizes(p.type);
-  // The Jacobian's columns per block: the structure's ambient ones, then the offset's used ones.
-  std::vector<int> columns;
-  for (int k = 0; k < StructureAmbientSize(p.type); ++k) columns.push_back(k);
-  for (int k : OffsetParameters(p.type)) columns.push_back(StructureAmbientSize(p.type) + k);
-  std::vector<double> now;
-  for (std::size_t b = 0; b < sizes.size(); ++b) {
-    now.insert(now.end(), parameters[b], parameters[b] + sizes[b]);
-  }
-  const bool solved = jacobians && now == last_;
-  last_ = std::move(now);
-  ResidualVector r;
-  AngleJacobian j_theta;
-  StructureJacobian j_s;
-  for (std::size_t i = begin_; i < end_; ++i) {
-    double* theta = samples_->angles + samples_->angle_offset[i];
-    if (!solved && !SolveSampleAngles(p, samples_->data[i], theta)) {
+  const std::vector<int> sizes = StructureBlockSizes(samples_->fixed.type);
+  std::vector<double> now = Flatten(parameters, sizes);
+  if (now != last_ || last_residuals_.empty()) {
+    // Keep the angles of the point being left: Ceres ends on a rejected candidate or on one
+    // whose gain is below tolerance, and then returns the point before it (SolveAnglesAt).
+    KeepAngles(&kept_angles_);
+    kept_ = last_;
+    last_residuals_.assign(num_residuals(), 0.0);
+    last_jacobian_.assign(static_cast<std::size_t>(num_residuals()) * used_, 0.0);
+    if (!EvaluateSamples(now, last_residuals_.data(), last_jacobian_.data())) {
       last_.clear();
+      last_residuals_.clear();
+      sensitivity_.clear();
       return false;
     }
-    EvaluateJointResidual(p, samples_->data[i], theta, &r, &j_theta, jacobians ? &j_s : nullptr);
-    const std::size_t row = 8 * (i - begin_);
-    Eigen::Map<ResidualVector>(residuals + row) = r;
-    if (!jacobians) continue;
-    switch (dof) {
-      case 1:
-        ProjectOutAngles<1>(j_theta, &j_s);
-        break;
-      case 2:
-        ProjectOutAngles<2>(j_theta, &j_s);
-        break;
-      default:
-        ProjectOutAngles<3>(j_theta, &j_s);
-        break;
-    }
-    for (std::size_t b = 0, first = 0; b < sizes.size(); first += sizes[b], ++b) {
-      if (!jacobians[b]) continue;
-      double* out = jacobians[b] + row * sizes[b];
-      for (int i_row = 0; i_row < 8; ++i_row) {
-        for (int k = 0; k < sizes[b]; ++k) *out++ = j_s(i_row, columns[first + k]);
-      }
+    last_ = std::move(now);
+  }
+  std::copy(last_residuals_.begin(), last_residuals_.end(), residuals);
+  if (!jacobians) return true;
+  for (std::size_t b = 0, first = 0; b < sizes.size(); first += sizes[b], ++b) {
+    if (!jacobians[b]) continue;
+    for (int row = 0; row < num_residuals(); ++row) {
+      const double* from = last_jacobian_.data() + static_cast<std::size_t>(row) * used_ + first;
+      std::copy(from, from + sizes[b], jacobians[b] + static_cast<std::size_t>(row) * sizes[b]);
     }
   }
+  return true;
+}
+
+void ProjectedSamplesCost::KeepAngles(std::vector<double>* angles) const {
+  const int dof = DegreesOfFreedom(samples_->fixed.type);
+  angles->resize((end_ - begin_) * dof);
+  for (std::size_t i = begin_; i < end_; ++i) {
+    const double* theta = samples_->angles + samples_->angle_offset[i];
+    std::copy(theta, theta + dof, angles->data() + (i - begin_) * dof);
+  }
+}
+
+void ProjectedSamplesCost::RestoreAngles(const std::vector<double>& angles) const {
+  const int dof = DegreesOfFreedom(samples_->fixed.type);
+  for (std::size_t i = begin_; i < end_; ++i) {
+    const double* from = angles.data() + (i - begin_) * dof;
+    std::copy(from, from + dof, samples_->angles + samples_->angle_offset[i]);
+  }
+}
+
+bool ProjectedSamplesCost::SolveAnglesAt(double const* const* parameters) const {
+  const std::vector<double> now = Flatten(parameters, StructureBlockSizes(samples_->fixed.type));
+  if (now == last_ && !last_residuals_.empty()) return true;
+  if (now == kept_ && !kept_.empty()) {
+    RestoreAngles(kept_angles_);
+    last_.clear();  // (the cached evaluation is no longer the angles')
+    last_residuals_.clear();
+    sensitivity_.clear();
+    return true;
+  }
+  std::vector<double> residuals(num_residuals()), jacobian(num_residuals() * used_);
+  if (!EvaluateSamples(now, residuals.data(), jacobian.data())) return false;
+  last_ = now;
+  last_residuals_ = std::move(residuals);
+  last_jacobian_ = std::move(jacobian);
   return true;
 }
 

@@ -41,17 +41,43 @@ void BindParameters(const double* const* blocks, JointParameters* parameters);
 class ProjectedSamplesCost final : public ceres::CostFunction {
  public:
   /// Samples [begin, end) of `samples` (not owned; must outlive the cost function).
-  ProjectedSamplesCost(ProjectedSamples* samples, std::size_t begin, std::size_t end);
+  /// `compressed`: hand Ceres the samples' Gauss–Newton information (JᵀJ, Jᵀr, |r|²) as a
+  /// square root of parameters + 1 rows instead of 8 rows a sample. Levenberg–Marquardt's steps,
+  /// costs and convergence tests are the same; Ceres' work per sample is gone. Not with a robust
+  /// loss, which must see each sample's residual (give each sample its own uncompressed block).
+  ProjectedSamplesCost(ProjectedSamples* samples, std::size_t begin, std::size_t end,
+                       bool compressed);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
+  /// Brings the samples' angles to the structure `parameters` (after the solve, whose last
+  /// evaluation may have been a step Ceres rejected). False if a sample's solve fails.
+  bool SolveAnglesAt(double const* const* parameters) const;
+
  private:
+  // Solves every sample's angles at `now` and, in `jacobian` (8·samples × used, when not null),
+  // writes the projected Jacobian, or with `compressed_` accumulates its normal equations.
+  bool EvaluateSamples(const std::vector<double>& now, double* residuals, double* jacobian) const;
+
+  void KeepAngles(std::vector<double>* angles) const;
+  void RestoreAngles(const std::vector<double>& angles) const;
+
   ProjectedSamples* samples_;
   std::size_t begin_, end_;
-  // The parameters of the last evaluation. Ceres asks for the Jacobian at the point it has just
-  // evaluated and accepted, whose angles are then already solved.
-  mutable std::vector<double> last_;
+  bool compressed_;
+  int used_ = 0;  ///< ambient parameters, all blocks
+  // Levenberg–Marquardt evaluates a candidate, then, once it is accepted, asks for the Jacobian
+  // at that same point; so every evaluation computes both and keeps them for that second call.
+  mutable std::vector<double> last_;            ///< the parameters of the last evaluation
+  mutable std::vector<double> last_residuals_;  ///< its residuals and Jacobian (row-major,
+  mutable std::vector<double> last_jacobian_;   ///< residuals × used)
+  // dθ/d(parameters) of each sample at `last_` (dof × used, column-major), so the next
+  // evaluation starts each sample's angles at their first-order prediction and Gauss–Newton
+  // has only second-order error left to remove: one step instead of two or three.
+  mutable std::vector<double> sensitivity_;
+  mutable std::vector<double> kept_;         ///< the evaluation before the last one
+  mutable std::vector<double> kept_angles_;  ///< and the samples' angles there
 };
 
 }  // namespace humsynth::synth::internal
