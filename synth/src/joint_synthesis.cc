@@ -136,18 +136,32 @@ struct RevoluteResidual {
   }
 };
 
-// Ceres' tolerances are all relative, so exact data (BVH joints, noise-free tests) keep iterating
-// on rounding noise; stop once the mean squared residual per coefficient is at double rounding
-// level (1e-28, i.e. residuals of ~1e-14).
-class ExactFitCallback : public ceres::IterationCallback {
+// Two ends Ceres' relative tolerances do not know of.
+// - Exact data (BVH joints, noise-free tests) keep iterating on rounding noise: stop once the mean
+//   squared residual per coefficient is at double rounding level (1e-28, i.e. residuals of
+//   ~1e-14).
+// - Noisy data: an accepted step that lowered the cost by Δc moved the structure by δ with
+//   ½δᵀHδ = Δc, which is (δ/σ)² = Δc·ν/c in units of the structure's own σ along δ (residual
+//   variance 2c/ν, ν the redundancy). Once a step is under 0.1σ, Gauss–Newton (linear at a rate
+//   of the residuals' size, ≲1e-2 here) leaves under 1e-3σ to go: stop rather than spend another
+//   pass over every sample to confirm it (Ceres' function tolerance would).
+class ConvergenceCallback : public ceres::IterationCallback {
  public:
-  explicit ExactFitCallback(std::size_t residuals) : floor_(0.5 * 1e-28 * residuals) {}
+  ConvergenceCallback(std::size_t residuals, double redundancy)
+      : floor_(0.5 * 1e-28 * residuals), redundancy_(redundancy) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
-    return summary.cost <= floor_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+    if (summary.cost <= floor_) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    constexpr double kStepInSigma = 0.1;
+    if (summary.iteration > 0 && summary.step_is_successful && redundancy_ > 0 &&
+        summary.cost_change * redundancy_ <= kStepInSigma * kStepInSigma * summary.cost) {
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    return ceres::SOLVER_CONTINUE;
   }
 
  private:
   double floor_;
+  double redundancy_;
 };
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(const JointSynthesisOptions& options) {
@@ -272,21 +286,23 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
   constexpr std::size_t kUncertaintySamples = 300;
   const std::size_t stride = std::max<std::size_t>(1, n / kUncertaintySamples);
   const double scale = static_cast<double>(n) / static_cast<double>((n + stride - 1) / stride);
-  // Fixed-capacity matrices (at most T's 13 ambient and 12 tangent parameters, 3 angles) and
-  // lazy products: these sizes are below what heap matrices and blocked products pay off for.
-  using Rows8 = Eigen::Matrix<double, 8, Eigen::Dynamic, 0, 8, 13>;
-  using Tangent = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 13, 12>;
-  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
-  const Tangent tangent = structure.tangent;
+  // Fixed sizes padded with zeros (T's 13 ambient and 12 tangent parameters, 3 angles are the
+  // most), so the per-sample products are vectorised; zero columns stay zero throughout.
+  using Padded = Eigen::Matrix<double, 8, 12>;
+  Eigen::Matrix<double, 13, 12> tangent = Eigen::Matrix<double, 13, 12>::Zero();
+  tangent.topLeftCorner(ambient, p) = structure.tangent;
   Eigen::MatrixXd j_ambient(8, ambient), j_a(8, dof);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 12, 12> h_sum =
-      Eigen::MatrixXd::Zero(p, p);
-  Eigen::Matrix<double, Eigen::Dynamic, 12, 0, 12, 12> reference_sum = Eigen::MatrixXd::Zero(p, 12);
+  Eigen::Matrix<double, 8, 13> ambient_padded = Eigen::Matrix<double, 8, 13>::Zero();
+  Eigen::Matrix<double, 8, 3> a = Eigen::Matrix<double, 8, 3>::Zero();
+  Eigen::Matrix<double, 12, 12> h_sum = Eigen::Matrix<double, 12, 12>::Zero();
+  Eigen::Matrix<double, 12, 12> reference_sum = Eigen::Matrix<double, 12, 12>::Zero();
   for (std::size_t index = 0; index < n; index += stride) {
     const SampleBlock& sample = samples[index];
     Eigen::Matrix<double, 8, 1> r;
     if (!evaluate(index, &r, &j_ambient, &j_a)) continue;
-    const Rows8 j_s = Rows8(j_ambient).lazyProduct(tangent);
+    ambient_padded.leftCols(ambient) = j_ambient;
+    a.leftCols(dof) = j_a;
+    const Padded j_s = ambient_padded.lazyProduct(tangent);
     // A robust loss weighs each sample by ρ'(s) (the Gauss–Newton approximation Ceres uses).
     double weight = scale;
     const double squares = r.squaredNorm();
@@ -298,13 +314,14 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
     weighted_squares += weight * squares;
     // Q = I − Jₐ(JₐᵀJₐ)⁻¹Jₐᵀ projects out what this sample's own angles absorb: JₛᵀQJₛ is its
     // Schur complement term JₛᵀJₛ − JₛᵀJₐ(JₐᵀJₐ)⁻¹JₐᵀJₛ. (JₐᵀJₐ is never singular: the
-    // hinges' derivatives are independent whatever the motion.)
-    const Eigen::Matrix<double, 8, Eigen::Dynamic, 0, 8, 3> a = j_a;
-    const Small normal_inverse = Small(a.transpose().lazyProduct(a)).inverse();
-    auto project = [&](const auto& m) {
-      return (m - a.lazyProduct(normal_inverse.lazyProduct(a.transpose().lazyProduct(m)))).eval();
+    // hinges' derivatives are independent whatever the motion; its padding is the identity.)
+    Eigen::Matrix3d normal = a.transpose().lazyProduct(a);
+    for (int k = dof; k < 3; ++k) normal(k, k) = 1.0;
+    const Eigen::Matrix3d normal_inverse = normal.inverse();
+    auto project = [&](const Padded& m) -> Padded {
+      return m - a.lazyProduct(normal_inverse.lazyProduct(a.transpose().lazyProduct(m)));
     };
-    const Rows8 q_js = project(j_s);
+    const Padded q_js = project(j_s);
     h_sum.noalias() += weight * j_s.transpose().lazyProduct(q_js);
     const Eigen::Matrix<double, 8, 12> qg =
         project(ReferenceSensitivity(sample.data, p_parent, p_child, dual_weight));
@@ -318,8 +335,8 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
       observed[part] += weight * r.segment<4>(4 * part).squaredNorm();
     }
   }
-  h = h_sum;
-  reference = reference_sum;
+  h = h_sum.topLeftCorner(p, p);
+  reference = reference_sum.topRows(p);
   const double variance = weighted_squares / redundancy;
   if (structure.nuisance > 0) {
     // Marginalise the offset: H ← A − B·C⁺·Bᵀ and the reference term likewise, so what the
@@ -590,8 +607,13 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     solver.logging_type =
         std::getenv("HUMSYNTH_LM_TRACE") ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
     solver.minimizer_progress_to_stdout = std::getenv("HUMSYNTH_LM_TRACE") != nullptr;
-    ExactFitCallback exact_fit(8 * n);
-    solver.callbacks.push_back(&exact_fit);
+    // ν: residuals less the angles, the structure's tangent parameters and the offset's.
+    const double structure_parameters = type == JointType::kRevolute ? 4 : dof == 2 ? 6 : 3;
+    ConvergenceCallback converged(
+        8 * n, 8.0 * samples.size() - static_cast<double>(samples.size()) * dof -
+                   structure_parameters -
+                   (options.child_offset ? internal::OffsetParameters(type).size() : 0.0));
+    solver.callbacks.push_back(&converged);
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
 
