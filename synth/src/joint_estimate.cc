@@ -210,10 +210,11 @@ std::vector<Eigen::Vector3d> ChooseSphericalTriad(const std::vector<DualQuaterni
             const Eigen::Vector3d g1 = sa * base.col(a);
             const Eigen::Vector3d g2 = sb * base.col(b);
             const std::vector<Eigen::Vector3d> triad = {g1, g2, g1.cross(g2)};
-            const Eigen::Matrix3d f = Frame(triad);
+            // The middle angle of the decomposition is asin of the local rotation's (0, 2)
+            // entry, g1ᵀ·R·g3: compare that entry, which orders the angles alike.
             double worst = 0.0;
             for (const Eigen::Matrix3d& r : rotations) {
-              worst = std::max(worst, std::abs(EulerXyz(f.transpose() * r * f)[1]));
+              worst = std::max(worst, std::abs(g1.dot(r * triad[2])));
               if (worst >= best_worst) break;
             }
             if (worst < best_worst) best_worst = worst, best = triad;
@@ -222,7 +223,7 @@ std::vector<Eigen::Vector3d> ChooseSphericalTriad(const std::vector<DualQuaterni
       }
     }
   }
-  if (margin_rad) *margin_rad = kPi / 2 - best_worst;
+  if (margin_rad) *margin_rad = kPi / 2 - std::asin(std::min(best_worst, 1.0));
   return best;
 }
 
