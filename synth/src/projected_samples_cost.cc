@@ -58,21 +58,28 @@ bool RunSamples(const SamplePass& pass, Eigen::MatrixXd* normal_out, Eigen::Vect
     *squares += r.squaredNorm();
     for (int k = 0; k < used; ++k) j.col(k) = j_s.col((*pass.columns)[k]);
     const Eigen::Matrix<double, 8, Dof> a = j_theta.template leftCols<Dof>();
-    const Eigen::Matrix<double, Dof, Dof> inverse = a.transpose().lazyProduct(a).inverse();
-    const Response coupling = inverse.lazyProduct(a.transpose().lazyProduct(j));
-    j.noalias() -= a.lazyProduct(coupling);
-    response = -coupling;
+    const Eigen::Matrix<double, Dof, Dof> inverse = (a.transpose() * a).inverse();
+    const Eigen::Matrix<double, Dof, 8> w = inverse * a.transpose();
+    // Column by column over the used columns only: each is a few 8-vector dot products.
+    for (int c = 0; c < used; ++c) {
+      const Eigen::Matrix<double, Dof, 1> coupling = w * j.col(c);
+      j.col(c) -= a * coupling;
+      response.col(c) = -coupling;
+    }
     const std::size_t row = 8 * (i - pass.begin);
     if (pass.compressed) {
-      normal.noalias() += j.transpose().lazyProduct(j);
-      gradient.noalias() += j.transpose().lazyProduct(r);
+      // JᵀJ's lower triangle and Jᵀr.
+      for (int c = 0; c < used; ++c) {
+        gradient[c] += j.col(c).dot(r);
+        for (int d = c; d < used; ++d) normal(d, c) += j.col(d).dot(j.col(c));
+      }
     } else {
       Eigen::Map<ResidualVector>(pass.residuals + row) = r;
       Eigen::Map<Eigen::Matrix<double, 8, Eigen::Dynamic, Eigen::RowMajor, 8, Pad>>(
           pass.jacobian + row * used, 8, used) = j.leftCols(used);
     }
   }
-  *normal_out = normal.topLeftCorner(used, used);
+  *normal_out = normal.topLeftCorner(used, used).template selfadjointView<Eigen::Lower>();
   *gradient_out = gradient.head(used);
   return true;
 }
