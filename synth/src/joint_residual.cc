@@ -71,29 +71,80 @@ int StructureAmbientSize(JointType type) {
   return 0;
 }
 
-void EvaluateJointResidual(const JointParameters& p, const ResidualVector& data,
-                           const double* theta, ResidualVector* r, AngleJacobian* d_theta,
+PreparedJoint PrepareJoint(const JointParameters& p) {
+  PreparedJoint out;
+  out.type = p.type;
+  out.dual_weight = p.dual_weight;
+  out.point = Vector3d(p.centre[0], p.centre[1], p.centre[2]);
+  Vector3d omega = Vector3d::Zero();
+  switch (p.type) {
+    case JointType::kSpherical:
+      out.axes = p.axes;
+      break;
+    case JointType::kUniversal:
+      out.axes[0] = RotatePoint(p.rotation, p.axes[0], &out.dg1);
+      out.axes[1] = RotatePoint(p.rotation, p.axes[1], &out.dg2);
+      out.axes[2] = out.axes[0].cross(out.axes[1]);
+      omega = out.axes[2] * p.offset[0];
+      break;
+    case JointType::kRevolute: {
+      out.axes[0] = Vector3d(p.centre[3], p.centre[4], p.centre[5]);
+      const Vector3d w = p.across[0] * p.offset[0] + p.across[1] * p.offset[1];
+      omega = w - out.axes[0] * out.axes[0].dot(w);
+      break;
+    }
+    case JointType::kRigid:
+      break;
+  }
+  Eigen::Matrix<double, 4, 3> dkq;
+  TurnQuaternion(omega, &out.kq, &dkq);
+  out.half_t = Pure(0.5 * Vector3d(p.offset[3], p.offset[4], p.offset[5]));
+  out.kd = out.half_t * out.kq;
+  for (int i = 0; i < 3; ++i) out.translation_kd[i] = Pure(0.5 * Vector3d::Unit(i)) * out.kq;
+  // How the structure's ambient parameters turn K: dq(ω)/dω · dω/d(parameter), per column.
+  auto add_turn = [&](int column, const Vector3d& d_omega) {
+    const Eigen::Vector4d d = dkq * d_omega;
+    const Quat dq(d[0], d[1], d[2], d[3]);
+    out.turns[out.turn_count++] = {column, dq, out.half_t * dq};
+  };
+  const int offset_column = StructureAmbientSize(p.type);
+  if (p.type == JointType::kUniversal) {
+    const Vector3d &g1 = out.axes[0], &g2 = out.axes[1];
+    for (int j = 0; j < 4; ++j) {
+      add_turn(3 + j, p.offset[0] * (out.dg1.col(j).cross(g2) + g1.cross(out.dg2.col(j))));
+    }
+    add_turn(offset_column, out.axes[2]);
+  } else if (p.type == JointType::kRevolute) {
+    const Vector3d& d = out.axes[0];
+    const Vector3d turn_w = p.across[0] * p.offset[0] + p.across[1] * p.offset[1];
+    const Matrix3d domega_dd = -(d.dot(turn_w) * Matrix3d::Identity() + d * turn_w.transpose());
+    for (int i = 0; i < 3; ++i) add_turn(3 + i, domega_dd.col(i));
+    for (int k = 0; k < 2; ++k) add_turn(offset_column + k, p.across[k] - d * d.dot(p.across[k]));
+  }
+  return out;
+}
+
+void EvaluateJointResidual(const PreparedJoint& p, const ResidualVector& data, const double* theta,
+                           ResidualVector* r, AngleJacobian* d_theta,
                            StructureJacobian* d_structure) {
-  const Vector3d point(p.centre[0], p.centre[1], p.centre[2]);
+  const Vector3d& point = p.point;
   const int dof = DegreesOfFreedom(p.type);
   Hinges h;
-  Vector3d g1 = Vector3d::Zero(), g2 = Vector3d::Zero(), omega = Vector3d::Zero();
-  Eigen::Matrix<double, 3, 4> dg1, dg2;
   double s[3] = {0, 0, 0}, c[3] = {1, 1, 1};
   for (int k = 0; k < dof; ++k) {
     s[k] = std::sin(0.5 * theta[k]);
     c[k] = std::cos(0.5 * theta[k]);
   }
+  auto rotation = [&](double b1, double b2, double b3, double b4) {
+    const Vector3d v = p.axes[0] * b1 + p.axes[1] * b2 + p.axes[2] * b3;
+    return Quat(b4, v.x(), v.y(), v.z());
+  };
   switch (p.type) {
     case JointType::kSpherical: {
       const double a1 = s[0] * c[1] * c[2] + c[0] * s[1] * s[2];
       const double a2 = c[0] * s[1] * c[2] - s[0] * c[1] * s[2];
       const double a3 = s[0] * s[1] * c[2] + c[0] * c[1] * s[2];
       const double a4 = c[0] * c[1] * c[2] - s[0] * s[1] * s[2];
-      auto rotation = [&](double b1, double b2, double b3, double b4) {
-        const Vector3d v = p.axes[0] * b1 + p.axes[1] * b2 + p.axes[2] * b3;
-        return Quat(b4, v.x(), v.y(), v.z());
-      };
       h.r = rotation(a1, a2, a3, a4);
       // ∂/∂θ_k replaces s_k by ½c_k and c_k by −½s_k.
       h.dr[0] = rotation(0.5 * a4, -0.5 * a3, 0.5 * a2, -0.5 * a1);
@@ -107,44 +158,28 @@ void EvaluateJointResidual(const JointParameters& p, const ResidualVector& data,
                          0.5 * (-c[0] * c[1] * s[2] - s[0] * s[1] * c[2]));
       break;
     }
-    case JointType::kUniversal: {
-      g1 = RotatePoint(p.rotation, p.axes[0], d_structure ? &dg1 : nullptr);
-      g2 = RotatePoint(p.rotation, p.axes[1], d_structure ? &dg2 : nullptr);
-      const Vector3d n = g1.cross(g2);
-      auto rotation = [&](double b1, double b2, double b3, double b4) {
-        const Vector3d v = g1 * b1 + g2 * b2 + n * b3;
-        return Quat(b4, v.x(), v.y(), v.z());
-      };
+    case JointType::kUniversal:
+      // axes: g1, g2, g1 × g2.
       h.r = rotation(s[0] * c[1], c[0] * s[1], s[0] * s[1], c[0] * c[1]);
       h.dr[0] =
           rotation(0.5 * c[0] * c[1], -0.5 * s[0] * s[1], 0.5 * c[0] * s[1], -0.5 * s[0] * c[1]);
       h.dr[1] =
           rotation(-0.5 * s[0] * s[1], 0.5 * c[0] * c[1], 0.5 * s[0] * c[1], -0.5 * c[0] * s[1]);
-      omega = n * p.offset[0];
       break;
-    }
     case JointType::kRevolute: {
-      g1 = Vector3d(p.centre[3], p.centre[4], p.centre[5]);
-      h.r = Quat(c[0], s[0] * g1.x(), s[0] * g1.y(), s[0] * g1.z());
-      h.dr[0] = Quat(-0.5 * s[0], 0.5 * c[0] * g1.x(), 0.5 * c[0] * g1.y(), 0.5 * c[0] * g1.z());
-      const Vector3d w = p.across[0] * p.offset[0] + p.across[1] * p.offset[1];
-      omega = w - g1 * g1.dot(w);
+      const Vector3d& g = p.axes[0];
+      h.r = Quat(c[0], s[0] * g.x(), s[0] * g.y(), s[0] * g.z());
+      h.dr[0] = Quat(-0.5 * s[0], 0.5 * c[0] * g.x(), 0.5 * c[0] * g.y(), 0.5 * c[0] * g.z());
       break;
     }
     case JointType::kRigid:
-      h.r = Quat::Identity();
       break;
   }
 
   // J = (r, (0, p × r_v)); K = (q(ω), ½(0, t)·q(ω)); M = J·K.
   const Quat j_dual = Pure(point.cross(h.r.vec()));
-  Quat kq;
-  Eigen::Matrix<double, 4, 3> dkq;
-  TurnQuaternion(omega, &kq, &dkq);
-  const Quat half_t = Pure(0.5 * Vector3d(p.offset[3], p.offset[4], p.offset[5]));
-  const Quat kd = half_t * kq;
-  const Quat m_real = h.r * kq;
-  const Quat m_dual = Sum(j_dual * kq, h.r * kd);
+  const Quat m_real = h.r * p.kq;
+  const Quat m_dual = Sum(j_dual * p.kq, h.r * p.kd);
   const double w = p.dual_weight;
   auto put = [w](const Quat& real, const Quat& dual, auto column) {
     column << real.w(), real.x(), real.y(), real.z(), w * dual.w(), w * dual.x(), w * dual.y(),
@@ -157,13 +192,7 @@ void EvaluateJointResidual(const JointParameters& p, const ResidualVector& data,
   // A change (dr, dJ_dual) of J, and (dkq, dkd) of K, moves M by
   // (dr·kq + r·dkq, dJ_dual·kq + J_dual·dkq + dr·kd + r·dkd).
   auto hinge_change = [&](const Quat& dr, const Quat& dj_dual, auto column) {
-    put(dr * kq, Sum(dj_dual * kq, dr * kd), column);
-  };
-  auto turn_change = [&](const Vector3d& d_omega, Quat* real, Quat* dual) {
-    const Eigen::Vector4d d = dkq * d_omega;
-    const Quat dq(d[0], d[1], d[2], d[3]);
-    *real = h.r * dq;
-    *dual = Sum(j_dual * dq, h.r * (half_t * dq));
+    put(dr * p.kq, Sum(dj_dual * p.kq, dr * p.kd), column);
   };
 
   if (d_theta) {
@@ -176,60 +205,52 @@ void EvaluateJointResidual(const JointParameters& p, const ResidualVector& data,
   js.setZero();
   // The point: J's dual part only.
   for (int i = 0; i < 3; ++i) {
-    hinge_change(Quat(0, 0, 0, 0), Pure(Vector3d::Unit(i).cross(h.r.vec())), js.col(i));
+    const Quat dj_dual = Pure(Vector3d::Unit(i).cross(h.r.vec()));
+    put(Quat(0, 0, 0, 0), dj_dual * p.kq, js.col(i));
   }
-  const int offset_column = StructureAmbientSize(p.type);
-  switch (p.type) {
-    case JointType::kUniversal: {
-      const Vector3d n = g1.cross(g2);
-      const Matrix3d dv_dg1 = s[0] * c[1] * Matrix3d::Identity() - s[0] * s[1] * Cross(g2);
-      const Matrix3d dv_dg2 = c[0] * s[1] * Matrix3d::Identity() + s[0] * s[1] * Cross(g1);
-      for (int j = 0; j < 4; ++j) {
-        const Vector3d dv = dv_dg1 * dg1.col(j) + dv_dg2 * dg2.col(j);
-        Eigen::Matrix<double, 8, 1> column;
-        hinge_change(Pure(dv), Pure(point.cross(dv)), column.col(0));
-        Quat real, dual;
-        turn_change(p.offset[0] * (dg1.col(j).cross(g2) + g1.cross(dg2.col(j))), &real, &dual);
-        Eigen::Matrix<double, 8, 1> turn;
-        put(real, dual, turn.col(0));
-        js.col(3 + j) = column + turn;
-      }
-      Quat real, dual;
-      turn_change(n, &real, &dual);
-      put(real, dual, js.col(offset_column + 0));
-      break;
+  // The axes' parameters through the hinges.
+  if (p.type == JointType::kUniversal) {
+    const Vector3d &g1 = p.axes[0], &g2 = p.axes[1];
+    const Matrix3d dv_dg1 = s[0] * c[1] * Matrix3d::Identity() - s[0] * s[1] * Cross(g2);
+    const Matrix3d dv_dg2 = c[0] * s[1] * Matrix3d::Identity() + s[0] * s[1] * Cross(g1);
+    const Eigen::Matrix<double, 3, 4> dv = dv_dg1 * p.dg1 + dv_dg2 * p.dg2;
+    for (int j = 0; j < 4; ++j) {
+      hinge_change(Pure(dv.col(j)), Pure(point.cross(dv.col(j))), js.col(3 + j));
     }
-    case JointType::kRevolute: {
-      const Vector3d turn_w = p.across[0] * p.offset[0] + p.across[1] * p.offset[1];
-      const Matrix3d domega_dd = -(g1.dot(turn_w) * Matrix3d::Identity() + g1 * turn_w.transpose());
-      for (int i = 0; i < 3; ++i) {
-        const Vector3d dv = s[0] * Vector3d::Unit(i);
-        Eigen::Matrix<double, 8, 1> column;
-        hinge_change(Pure(dv), Pure(point.cross(dv)), column.col(0));
-        Quat real, dual;
-        turn_change(domega_dd.col(i), &real, &dual);
-        Eigen::Matrix<double, 8, 1> turn;
-        put(real, dual, turn.col(0));
-        js.col(3 + i) = column + turn;
-      }
-      for (int k = 0; k < 2; ++k) {
-        Quat real, dual;
-        turn_change(p.across[k] - g1 * g1.dot(p.across[k]), &real, &dual);
-        put(real, dual, js.col(offset_column + k));
-      }
-      break;
+  } else if (p.type == JointType::kRevolute) {
+    for (int i = 0; i < 3; ++i) {
+      const Vector3d dv = s[0] * Vector3d::Unit(i);
+      hinge_change(Pure(dv), Pure(point.cross(dv)), js.col(3 + i));
     }
-    default:
-      break;
+  }
+  // Everything that turns K (the offset's turn, and the axes it is measured from).
+  for (int k = 0; k < p.turn_count; ++k) {
+    const PreparedJoint::Turn& turn = p.turns[k];
+    Eigen::Matrix<double, 8, 1> column;
+    put(h.r * turn.dq, Sum(j_dual * turn.dq, h.r * turn.half_t_dq), column.col(0));
+    js.col(turn.column) += column;
   }
   // The offset's translation: K's dual part only.
+  const int offset_column = StructureAmbientSize(p.type);
   for (int i = 0; i < 3; ++i) {
-    put(Quat(0, 0, 0, 0), h.r * (Pure(0.5 * Vector3d::Unit(i)) * kq),
-        js.col(offset_column + 3 + i));
+    put(Quat(0, 0, 0, 0), h.r * p.translation_kd[i], js.col(offset_column + 3 + i));
   }
 }
 
+void EvaluateJointResidual(const JointParameters& parameters, const ResidualVector& data,
+                           const double* theta, ResidualVector* r, AngleJacobian* d_theta,
+                           StructureJacobian* d_structure) {
+  EvaluateJointResidual(PrepareJoint(parameters), data, theta, r, d_theta, d_structure);
+}
+
 bool SolveSampleAngles(const JointParameters& parameters, const ResidualVector& data, double* theta,
+                       ResidualVector* r_out, AngleJacobian* d_theta,
+                       StructureJacobian* d_structure, bool near) {
+  return SolveSampleAngles(PrepareJoint(parameters), data, theta, r_out, d_theta, d_structure,
+                           near);
+}
+
+bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& data, double* theta,
                        ResidualVector* r_out, AngleJacobian* d_theta,
                        StructureJacobian* d_structure, bool near) {
   const int dof = DegreesOfFreedom(parameters.type);

@@ -10,7 +10,7 @@ namespace {
 
 // What one pass over the samples needs (ProjectedSamplesCost::EvaluateSamples).
 struct SamplePass {
-  const JointParameters* parameters;
+  const PreparedJoint* parameters;
   const ProjectedSamples* samples;
   std::size_t begin, end;
   const std::vector<int>* columns;  ///< the used columns of the structure derivative
@@ -179,7 +179,8 @@ bool ProjectedSamplesCost::EvaluateSamples(const std::vector<double>& now, doubl
   } else {
     sensitivity_.assign(count * stride, 0.0);
   }
-  const SamplePass pass{&p,          samples_,  begin_,        end_,
+  const PreparedJoint prepared = PrepareJoint(p);
+  const SamplePass pass{&prepared,   samples_,  begin_,        end_,
                         &columns,    predict,   change.data(), sensitivity_.data(),
                         compressed_, residuals, jacobian};
   Eigen::MatrixXd normal;

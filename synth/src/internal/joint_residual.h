@@ -37,8 +37,39 @@ using ResidualVector = Eigen::Matrix<double, 8, 1>;
 using AngleJacobian = Eigen::Matrix<double, 8, 3>;  ///< the first dof columns are used
 using StructureJacobian = Eigen::Matrix<double, 8, kMaxAmbient>;
 
+/// What of the residual depends on the structure alone, worked out once for all samples: the
+/// hinge axes, the offset K and how the structure's parameters turn it.
+struct PreparedJoint {
+  JointType type = JointType::kRigid;
+  double dual_weight = 1.0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< S, T: the centre; R: the line's point
+  /// S: the triad; T: g1, g2, g1 × g2; R: the direction.
+  std::array<Eigen::Vector3d, 3> axes = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                         Eigen::Vector3d::Zero()};
+  Eigen::Matrix<double, 3, 4> dg1 = Eigen::Matrix<double, 3, 4>::Zero();  ///< T: ∂g1/∂rotation
+  Eigen::Matrix<double, 3, 4> dg2 = Eigen::Matrix<double, 3, 4>::Zero();  ///< T: ∂g2/∂rotation
+  Eigen::Quaterniond kq = Eigen::Quaterniond::Identity();                 ///< K's real part
+  Eigen::Quaterniond kd{0, 0, 0, 0};                                      ///< K's dual part
+  Eigen::Quaterniond half_t{0, 0, 0, 0};                                  ///< ½(0, t)
+  std::array<Eigen::Quaterniond, 3> translation_kd;  ///< ∂kd/∂t_i = ½(0, e_i)·kq
+  /// An ambient parameter that turns K: its column, ∂kq and ½(0, t)·∂kq.
+  struct Turn {
+    int column = 0;
+    Eigen::Quaterniond dq{0, 0, 0, 0};
+    Eigen::Quaterniond half_t_dq{0, 0, 0, 0};
+  };
+  std::array<Turn, 5> turns;  ///< T: 4 rotation parameters + k0; R: 3 direction + k0, k1
+  int turn_count = 0;
+};
+
+PreparedJoint PrepareJoint(const JointParameters& parameters);
+
 /// Writes r; `d_theta` (when not null) gets dr/dθ, `d_structure` (when not null) dr/d(ambient)
 /// in the layout of JointParameters (the offset's unused turn parameters get zero columns).
+void EvaluateJointResidual(const PreparedJoint& parameters, const ResidualVector& data,
+                           const double* theta, ResidualVector* r, AngleJacobian* d_theta,
+                           StructureJacobian* d_structure);
+/// The same, preparing `parameters` first (for one-off evaluations).
 void EvaluateJointResidual(const JointParameters& parameters, const ResidualVector& data,
                            const double* theta, ResidualVector* r, AngleJacobian* d_theta,
                            StructureJacobian* d_structure);
@@ -51,6 +82,9 @@ void EvaluateJointResidual(const JointParameters& parameters, const ResidualVect
 /// carried across it to first order (error ~1e-14) and the derivatives are 1e-7 stale, which
 /// Levenberg–Marquardt does not notice. `near`: `theta` is a first-order prediction, so the
 /// first step is likely the last.
+bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& data, double* theta,
+                       ResidualVector* r = nullptr, AngleJacobian* d_theta = nullptr,
+                       StructureJacobian* d_structure = nullptr, bool near = false);
 bool SolveSampleAngles(const JointParameters& parameters, const ResidualVector& data, double* theta,
                        ResidualVector* r = nullptr, AngleJacobian* d_theta = nullptr,
                        StructureJacobian* d_structure = nullptr, bool near = false);
