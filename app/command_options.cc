@@ -29,6 +29,12 @@ void AddSynthOptions(CLI::App& command, SynthOptions& synth, int& reference_fram
   command.add_option("--loss-scale", synth.joint.loss_scale, "where the robust loss starts")
       ->capture_default_str();
   command
+      .add_option("--solver", synth.joint.solver,
+                  "projected: the angles solved inside the cost (fast); blocks: the paper's "
+                  "per-frame angle blocks, Schur-eliminated by Ceres (same optimum)")
+      ->check(CLI::IsMember({"projected", "blocks"}))
+      ->capture_default_str();
+  command
       .add_option("--frames-used", synth.frame_selection,
                   "frames the structure is fitted to: all, even or informative "
                   "(with --max-frames)")

@@ -12,7 +12,7 @@ namespace humsynth::app {
 
 /// synth's options except the capture and -o: --markerset, --bvh-map, --up, --reference-frame
 /// (into `reference_frame`, −1 when absent), --topology, --translation-scale, --loss,
-/// --loss-scale, --frames-used, --max-frames, --repeats, --compare-topologies, --mass.
+/// --loss-scale, --solver, --frames-used, --max-frames, --repeats, --compare-topologies, --mass.
 void AddSynthOptions(CLI::App& command, SynthOptions& synth, int& reference_frame);
 
 /// replay's options except the folder: --root, --mode, --gravity, --timestep, --feed-forward.

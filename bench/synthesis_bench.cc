@@ -103,6 +103,7 @@ void BM_WholeSkeleton(benchmark::State& state) {
 BENCHMARK(BM_WholeSkeleton)
     ->Arg(250)
     ->Arg(1000)
+    ->Arg(1500)
     ->Arg(4000)
     ->Arg(16000)
     ->Unit(benchmark::kMillisecond);
@@ -121,7 +122,29 @@ void BM_ClosedForm(benchmark::State& state) {
   }
   SetFramesRate(state, frames);
 }
-BENCHMARK(BM_ClosedForm)->Arg(250)->Arg(1000)->Arg(4000)->Arg(16000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedForm)
+    ->Arg(250)
+    ->Arg(1000)
+    ->Arg(1500)
+    ->Arg(4000)
+    ->Arg(16000)
+    ->Unit(benchmark::kMillisecond);
+
+// The whole skeleton with the paper's problem shape (--solver blocks: per-frame angle blocks,
+// autodiff, Schur elimination), beside the default projected solver: same cost, same optimum.
+void BM_WholeSkeletonBlocks(benchmark::State& state) {
+  const int frames = static_cast<int>(state.range(0));
+  const hs::Performer& p = GetPerformer(frames);
+  hs::SynthesisOptions options;
+  options.joint.solver = "blocks";
+  for (auto _ : state) {
+    const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
+    const hs::SynthesisResult result = hs::SynthesizeSkeleton(segments, options);
+    benchmark::DoNotOptimize(result.trajectory.angles.data());
+  }
+  SetFramesRate(state, frames);
+}
+BENCHMARK(BM_WholeSkeletonBlocks)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 // The proposal the experiments below point to, end to end: segment fitting, then per joint the
 // closed-form estimate and LM on at most kSubsample evenly spaced frames (the structure), then
@@ -290,19 +313,24 @@ struct Variant {
   ceres::LinearSolverType linear_solver = ceres::DENSE_SCHUR;
   ceres::PreconditionerType preconditioner = ceres::JACOBI;
   int max_iterations = 100;
-  double tolerance = 1e-12;        // function and parameter tolerance (gradient: 1e-2 of it)
-  bool explicit_ordering = false;  // hand Ceres the Schur ordering instead of letting it search
-  bool fast_problem = false;       // no safety checks, no per-block cost-function ownership
-  int subsample = 0;               // > 0: structure from this many samples, angles closed-form
-  bool via_library = false;        // SolveJoint itself (with `subsample`, on the subsample)
+  double tolerance = 1e-12;          // function and parameter tolerance (gradient: 1e-2 of it)
+  bool explicit_ordering = false;    // hand Ceres the Schur ordering instead of letting it search
+  bool fast_problem = false;         // no safety checks, no per-block cost-function ownership
+  int subsample = 0;                 // > 0: structure from this many samples, angles closed-form
+  bool via_library = false;          // SolveJoint itself (with `subsample`, on the subsample)
+  std::string solver = "projected";  // with via_library: JointSynthesisOptions::solver
 };
 
 const std::vector<Variant>& Variants() {
   static const std::vector<Variant> variants = [] {
     std::vector<Variant> v;
-    Variant library{"SolveJoint (library, DENSE_SCHUR)"};
+    Variant library{"SolveJoint (library, projected)"};
     library.via_library = true;
     v.push_back(library);
+    Variant library_blocks{"SolveJoint --solver blocks (per-frame blocks, DENSE_SCHUR)"};
+    library_blocks.via_library = true;
+    library_blocks.solver = "blocks";
+    v.push_back(library_blocks);
     v.push_back(Variant{"replica DENSE_SCHUR"});
     Variant iterative{"ITERATIVE_SCHUR + SCHUR_JACOBI"};
     iterative.linear_solver = ceres::ITERATIVE_SCHUR;
@@ -368,7 +396,9 @@ hs::Joint SolveReplica(const Variant& variant, const JointProblem& j, std::vecto
   *angles = estimate.angles;
 
   if (variant.via_library) {
-    const hs::JointSolution s = hs::SolveJoint(j.def.name, type, motion, estimate);
+    hs::JointSynthesisOptions options;
+    options.solver = variant.solver;
+    const hs::JointSolution s = hs::SolveJoint(j.def.name, type, motion, estimate, options);
     joint = s.joint;
     *angles = s.angles;
   } else {
@@ -502,7 +532,7 @@ void BM_SolverVariant(benchmark::State& state) {
   state.counters["rot deg"] = rotation / problems.size() * 180.0 / M_PI;
   SetFramesRate(state, kVariantFrames);
 }
-BENCHMARK(BM_SolverVariant)->DenseRange(0, 8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SolverVariant)->DenseRange(0, 9)->Unit(benchmark::kMillisecond);
 
 // Prints per-joint times by type beside the paper's range after the ratios.
 class SynthesisReporter : public humsynth::bench::RatioReporter {
@@ -543,7 +573,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   SynthesisReporter reporter;
-  for (const char* size : {"250", "1000", "4000", "16000"}) {
+  for (const char* size : {"250", "1000", "1500", "4000", "16000"}) {
     reporter.AddRatio(std::string("full / closed-form, ") + size + " frames",
                       std::string("BM_WholeSkeleton/") + size,
                       std::string("BM_ClosedForm/") + size);
@@ -558,6 +588,8 @@ int main(int argc, char** argv) {
         std::string("--frames-used informative --max-frames 150 / closed-form, ") + size,
         std::string("BM_WholeSkeletonInformative/") + size, std::string("BM_ClosedForm/") + size);
   }
+  reporter.AddRatio("paper's blocks / projected, whole skeleton, 1,000 frames",
+                    "BM_WholeSkeletonBlocks/1000", "BM_WholeSkeleton/1000");
   reporter.AddRatio("whole skeleton 1,000 / 250 (4 = linear)", "BM_WholeSkeleton/1000",
                     "BM_WholeSkeleton/250");
   reporter.AddRatio("whole skeleton 4,000 / 1,000 (4 = linear)", "BM_WholeSkeleton/4000",

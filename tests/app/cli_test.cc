@@ -122,6 +122,18 @@ TEST(Cli, SynthRefusesABadMassBeforeSynthesizing) {
   EXPECT_NE(std::system(("test -e " + dir + "/out/skeleton.json").c_str()), 0);
 }
 
+TEST(Cli, SynthSolverPicksTheProblemShapeAndRefusesOthers) {
+  const std::string dir = TempDir("solver");
+  ASSERT_EQ(RunHumsynth("generate --motion rom --frames 60 --noise 0.5 -o " + dir + "/in").status,
+            0);
+  const CommandResult blocks =
+      RunHumsynth("synth " + dir + "/in/capture.c3d --solver blocks -o " + dir + "/blocks");
+  ASSERT_EQ(blocks.status, 0) << blocks.output;
+  EXPECT_THAT(blocks.output, HasSubstr("14 joints, 27 hinges, 60 frames"));
+  EXPECT_EQ(std::system(("test -s " + dir + "/blocks/skeleton.json").c_str()), 0);
+  ExpectBadInput("synth " + dir + "/in/capture.c3d --solver schur -o " + dir + "/bad", "--solver");
+}
+
 TEST(Cli, SynthSaysWhatTheDataCannotTellAndComparesTopologies) {
 #if defined(__SANITIZE_ADDRESS__)
   // --compare-topologies solves every joint four times: minutes at -O0; the release run checks it.
