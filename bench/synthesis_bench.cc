@@ -24,6 +24,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <string>
@@ -108,18 +109,12 @@ BENCHMARK(BM_WholeSkeleton)
     ->Arg(16000)
     ->Unit(benchmark::kMillisecond);
 
+void RunClosedForm(const hs::Performer& p);
+
 void BM_ClosedForm(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
   const hs::Performer& p = GetPerformer(frames);
-  for (auto _ : state) {
-    const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
-    for (const hs::JointDef& def : hs::DefaultJoints()) {
-      if (!segments.find(def.parent) || !segments.find(def.child)) continue;
-      const hs::JointMotion motion = hs::RelativeJointMotion(segments, def.parent, def.child);
-      const hs::JointEstimate estimate = hs::EstimateJoint(def.name, def.type, motion);
-      benchmark::DoNotOptimize(estimate.angles.data());
-    }
-  }
+  for (auto _ : state) RunClosedForm(p);
   SetFramesRate(state, frames);
 }
 BENCHMARK(BM_ClosedForm)
@@ -129,6 +124,49 @@ BENCHMARK(BM_ClosedForm)
     ->Arg(4000)
     ->Arg(16000)
     ->Unit(benchmark::kMillisecond);
+
+double ThreadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// The closed-form estimate alone (segment fitting, then EstimateJoint for every joint).
+void RunClosedForm(const hs::Performer& p) {
+  const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
+  for (const hs::JointDef& def : hs::DefaultJoints()) {
+    if (!segments.find(def.parent) || !segments.find(def.child)) continue;
+    const hs::JointMotion motion = hs::RelativeJointMotion(segments, def.parent, def.child);
+    const hs::JointEstimate estimate = hs::EstimateJoint(def.name, def.type, motion);
+    benchmark::DoNotOptimize(estimate.angles.data());
+  }
+}
+
+// The "side by side in one benchmark run", made robust to a shared machine's drifting
+// load: the whole skeleton and the closed form alternate within each iteration, each timed on
+// the thread's CPU clock; the counters are the median ratio and the whole skeleton's median
+// frames/s.
+void BM_WholeVsClosedFormAlternated(benchmark::State& state) {
+  const int frames = static_cast<int>(state.range(0));
+  const hs::Performer& p = GetPerformer(frames);
+  std::vector<double> ratios, rates;
+  for (auto _ : state) {
+    const double t0 = ThreadSeconds();
+    RunClosedForm(p);
+    const double t1 = ThreadSeconds();
+    const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
+    const hs::SynthesisResult result = hs::SynthesizeSkeleton(segments);
+    benchmark::DoNotOptimize(result.trajectory.angles.data());
+    const double t2 = ThreadSeconds();
+    ratios.push_back((t2 - t1) / (t1 - t0));
+    rates.push_back(frames / (t2 - t1));
+  }
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  std::nth_element(rates.begin(), rates.begin() + rates.size() / 2, rates.end());
+  state.counters["whole/closed"] = ratios[ratios.size() / 2];
+  state.counters["whole frames/s"] = rates[rates.size() / 2];
+}
+BENCHMARK(BM_WholeVsClosedFormAlternated)->Arg(1500)->Iterations(15)->Unit(benchmark::kMillisecond);
 
 // The whole skeleton with the paper's problem shape (--solver blocks: per-frame angle blocks,
 // autodiff, Schur elimination), beside the default projected solver: same cost, same optimum.

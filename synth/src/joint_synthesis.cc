@@ -283,7 +283,10 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
   Eigen::Vector2d observed = Eigen::Vector2d::Zero();
   // Every term below is a sum over samples whose σ's need two digits, not sixteen: past
   // kUncertaintySamples an even subset stands for all of them, each term scaled by n / used.
-  constexpr std::size_t kUncertaintySamples = 300;
+  // The information terms vary smoothly along a capture, so an even subset sums them like a
+  // quadrature, far better than 1 %; the residual variance from 150 samples' 8 coefficients has
+  // a relative error of √(2/1200) ≈ 4 %, 2 % on σ.
+  constexpr std::size_t kUncertaintySamples = 150;
   const std::size_t stride = std::max<std::size_t>(1, n / kUncertaintySamples);
   const double scale = static_cast<double>(n) / static_cast<double>((n + stride - 1) / stride);
   // Fixed sizes padded with zeros (T's 13 ambient and 12 tangent parameters, 3 angles are the
