@@ -612,10 +612,13 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     solver.minimizer_progress_to_stdout = std::getenv("HUMSYNTH_LM_TRACE") != nullptr;
     // ν: residuals less the angles, the structure's tangent parameters and the offset's.
     const double structure_parameters = type == JointType::kRevolute ? 4 : dof == 2 ? 6 : 3;
+    // (A robust loss's cost is no residual variance: bad frames would make σ look large and
+    // end the fit early, so it is left to Ceres' tolerances.)
     ConvergenceCallback converged(
-        8 * n, 8.0 * samples.size() - static_cast<double>(samples.size()) * dof -
-                   structure_parameters -
-                   (options.child_offset ? internal::OffsetParameters(type).size() : 0.0));
+        8 * n, loss ? 0.0
+                    : 8.0 * samples.size() - static_cast<double>(samples.size()) * dof -
+                          structure_parameters -
+                          (options.child_offset ? internal::OffsetParameters(type).size() : 0.0));
     solver.callbacks.push_back(&converged);
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);

@@ -98,6 +98,49 @@ TEST(SolveJoint, ChildOffsetAbsorbsAConstantReferenceError) {
   EXPECT_LE(AxisAngle(kept.joint.axes[1], truth.axes[1]), 1.0 * kDeg + 1e-6);
 }
 
+TEST(SolveJoint, RobustLossKeepsBadFramesFromDraggingTheStructure) {
+  // A knee seen exactly, except that every tenth frame's child pose is off by 10° about an axis
+  // across the hinge and 3 cm (a marker swap, a bad cluster fit). Those samples' residuals are
+  // ~0.02–0.09 in the paper's metric against ~0 for the rest. Unweighted, they drag the axis;
+  // Cauchy with its scale at 0.003 weighs them by ρ' = 1/(1 + |r|²/0.003²) ≤ 2 %, so what is left
+  // of the drag is at most a tenth of the unweighted one. Both solvers take the loss and agree.
+  PerformerOptions options;
+  options.motion = PerformerMotion::kRom;
+  options.frames = 300;
+  const Performer p = GeneratePerformer(options);
+  const SkeletonJoint& truth = *p.truth.find("knee_l");
+  JointMotion motion = RelativeJointMotion(p.true_segments, truth.parent, truth.child);
+  const Eigen::Vector3d pivot = motion.child_origin;
+  const Eigen::Vector3d across = truth.axes[0].unitOrthogonal();
+  const DualQuaterniond bad =
+      DualQuaterniond::FromTranslation(pivot + Eigen::Vector3d(0.03, 0.0, 0.0)) *
+      DualQuaterniond::FromRotation(Eigen::Quaterniond(Eigen::AngleAxisd(10 * kDeg, across))) *
+      DualQuaterniond::FromTranslation(-pivot);
+  for (std::size_t i = 5; i < motion.relative.size(); i += 10) {
+    motion.relative[i] = motion.relative[i] * bad;
+  }
+  const JointEstimate start = EstimateJoint(truth.name, truth.type, motion);
+  auto axis_error = [&](const JointSolution& s) {
+    return AxisAngle(s.joint.axes[0], truth.axes[0]);
+  };
+  JointSynthesisOptions plain;
+  JointSynthesisOptions robust;
+  robust.loss = "cauchy";
+  robust.loss_scale = 0.003;
+  const JointSolution dragged = SolveJoint(truth.name, truth.type, motion, start, plain);
+  const JointSolution kept = SolveJoint(truth.name, truth.type, motion, start, robust);
+  robust.solver = "blocks";
+  const JointSolution kept_blocks = SolveJoint(truth.name, truth.type, motion, start, robust);
+  ASSERT_TRUE(kept.report.converged) << kept.report.message;
+  EXPECT_GT(axis_error(dragged), 0.05 * kDeg);  // the drag is there to be removed
+  EXPECT_LE(axis_error(kept), 0.1 * axis_error(dragged));
+  EXPECT_LE(LineDistance(truth.center, kept.joint.center, kept.joint.axes[0]),
+            0.1 * LineDistance(truth.center, dragged.joint.center, dragged.joint.axes[0]) + 1e-5);
+  EXPECT_NEAR(kept.report.final_cost, kept_blocks.report.final_cost,
+              1e-6 * kept_blocks.report.final_cost);
+  EXPECT_LE(AxisAngle(kept.joint.axes[0], kept_blocks.joint.axes[0]), 1e-3 * kDeg);
+}
+
 TEST(SolveJoint, ProjectedAndBlockSolversReachOneOptimum) {
   // Two solvers of one cost: the paper's shape (per-frame angle blocks, autodiff, Schur) and
   // variable projection (closed-form derivatives). Each stops when the cost falls by less than
