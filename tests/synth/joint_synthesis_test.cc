@@ -149,7 +149,11 @@ TEST(SolveJoint, ProjectedAndBlockSolversReachOneOptimum) {
   // 0.02σ of the uncertainty they report, and their final costs within 1e-8 of each other.
   PerformerOptions options;
   options.motion = PerformerMotion::kRom;
+#if defined(__SANITIZE_ADDRESS__)
+  options.frames = 120;  // the same paths; the block solver's autodiff is slow at -O0
+#else
   options.frames = 600;
+#endif
   options.noise_mm = 1.0;
   const Performer p = GeneratePerformer(options);
   const SegmentFrames frames = FitSegmentFrames(p.markers, p.marker_set);
