@@ -25,6 +25,9 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <map>
 #include <memory>
 #include <string>
@@ -608,6 +611,13 @@ class SynthesisReporter : public humsynth::bench::RatioReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // As the humsynth program does (app/main.cc): freed arrays stay in the heap instead of being
+  // unmapped and page-faulted in again on the next pass, which would time the kernel's page
+  // zeroing rather than the synthesis (it slows the closed form by 2×, the fit by 1.2×).
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   SynthesisReporter reporter;
