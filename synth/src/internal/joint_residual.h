@@ -78,10 +78,10 @@ void EvaluateJointResidual(const JointParameters& parameters, const ResidualVect
 /// place), a prediction of the solution, so one or two steps suffice. Returns false when a step
 /// is not finite (theta is then left at the last finite value). When `r` is not null it gets the
 /// residual at the returned angles, with `d_theta` and `d_structure` (when not null) evaluated at
-/// the last step's start: a step that ends the solve is below 1e-7 rad, so the residual is
-/// carried across it to first order (error ~1e-14) and the derivatives are 1e-7 stale, which
-/// Levenberg–Marquardt does not notice. `near`: `theta` is a first-order prediction, so the
-/// first step is likely the last.
+/// the last step's start: a step that ends the solve is below 1e-6 rad (or leaves, by the
+/// observed rate, under 1e-10), so the residual is carried across it to first order (error
+/// ~1e-12) and the derivatives are ~1e-6 stale, which Levenberg–Marquardt does not notice. `near`:
+/// `theta` is a first-order prediction, so the first step is likely the last.
 bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& data, double* theta,
                        ResidualVector* r = nullptr, AngleJacobian* d_theta = nullptr,
                        StructureJacobian* d_structure = nullptr, bool near = false);
