@@ -104,13 +104,12 @@ void BM_WholeSkeleton(benchmark::State& state) {
   SetFramesRate(state, frames);
   state.counters["joints"] = joints;
 }
-BENCHMARK(BM_WholeSkeleton)
-    ->Arg(250)
-    ->Arg(1000)
-    ->Arg(1500)
-    ->Arg(4000)
-    ->Arg(16000)
-    ->Unit(benchmark::kMillisecond);
+// The clip lengths the whole skeleton and the closed form are measured at, side by side.
+void ClipLengths(benchmark::internal::Benchmark* b) {
+  for (int frames : {250, 1000, 1500, 4000, 16000}) b->Arg(frames);
+  b->Unit(benchmark::kMillisecond);
+}
+BENCHMARK(BM_WholeSkeleton)->Apply(ClipLengths);
 
 void RunClosedForm(const hs::Performer& p);
 
@@ -120,13 +119,7 @@ void BM_ClosedForm(benchmark::State& state) {
   for (auto _ : state) RunClosedForm(p);
   SetFramesRate(state, frames);
 }
-BENCHMARK(BM_ClosedForm)
-    ->Arg(250)
-    ->Arg(1000)
-    ->Arg(1500)
-    ->Arg(4000)
-    ->Arg(16000)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedForm)->Apply(ClipLengths);
 
 double ThreadSeconds() {
   timespec t{};

@@ -23,6 +23,33 @@ JointSolution Solve(const SkeletonJoint& truth, const SegmentFrames& frames,
                     options);
 }
 
+// knee_l of a noise-free 300-frame rom: its truth and its exact relative motion.
+struct ExactKnee {
+  Performer performer;
+  SkeletonJoint truth;
+  JointMotion motion;
+};
+
+ExactKnee MakeExactKnee() {
+  PerformerOptions options;
+  options.motion = PerformerMotion::kRom;
+  options.frames = 300;
+  ExactKnee knee{GeneratePerformer(options), {}, {}};
+  knee.truth = *knee.performer.truth.find("knee_l");
+  knee.motion =
+      RelativeJointMotion(knee.performer.true_segments, knee.truth.parent, knee.truth.child);
+  return knee;
+}
+
+// A constant error of a child's pose: a turn by `angle` about `axis` through `pivot`, then
+// `shift`.
+DualQuaterniond PoseError(const Eigen::Vector3d& pivot, const Eigen::Vector3d& shift, double angle,
+                          const Eigen::Vector3d& axis) {
+  return DualQuaterniond::FromTranslation(pivot + shift) *
+         DualQuaterniond::FromRotation(Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis))) *
+         DualQuaterniond::FromTranslation(-pivot);
+}
+
 TEST(SolveJoint, NoiseFreeMotionGivesTheTruth) {
   // The bounds: S and T centres within 0.1 mm, axes within 0.01°, angles within 1e-6 rad.
   PerformerOptions options;
@@ -71,18 +98,11 @@ TEST(SolveJoint, ChildOffsetAbsorbsAConstantReferenceError) {
   // the paper's model must bend its structure to explain E, the offset model fits it exactly
   // (to the solver's tolerance) and keeps the structure. E is 1° and 2 mm, the size of one
   // frame's pose noise on a small cluster.
-  PerformerOptions options;
-  options.motion = PerformerMotion::kRom;
-  options.frames = 300;
-  const Performer p = GeneratePerformer(options);
-  const SkeletonJoint& truth = *p.truth.find("knee_l");
-  JointMotion motion = RelativeJointMotion(p.true_segments, truth.parent, truth.child);
-  const Eigen::Vector3d pivot = motion.child_origin;
-  const DualQuaterniond error =
-      DualQuaterniond::FromTranslation(pivot + Eigen::Vector3d(0.002, 0.0, 0.0)) *
-      DualQuaterniond::FromRotation(
-          Eigen::Quaterniond(Eigen::AngleAxisd(kDeg, Eigen::Vector3d(0.6, 0.0, 0.8)))) *
-      DualQuaterniond::FromTranslation(-pivot);
+  ExactKnee knee = MakeExactKnee();
+  const SkeletonJoint& truth = knee.truth;
+  JointMotion& motion = knee.motion;
+  const DualQuaterniond error = PoseError(motion.child_origin, Eigen::Vector3d(0.002, 0.0, 0.0),
+                                          kDeg, Eigen::Vector3d(0.6, 0.0, 0.8));
   for (DualQuaterniond& x : motion.relative) x = x * error;
   const JointEstimate start = EstimateJoint(truth.name, truth.type, motion);
   JointSynthesisOptions paper;
@@ -99,29 +119,27 @@ TEST(SolveJoint, ChildOffsetAbsorbsAConstantReferenceError) {
 }
 
 TEST(SolveJoint, RobustLossKeepsBadFramesFromDraggingTheStructure) {
-  // A knee seen exactly, except that every tenth frame's child pose is off by 10° about an axis
-  // across the hinge and 3 cm (a marker swap, a bad cluster fit). Those samples' residuals are
-  // ~0.02–0.09 in the paper's metric against ~0 for the rest. Unweighted, they drag the axis;
-  // Cauchy with its scale at 0.003 weighs them by ρ' = 1/(1 + |r|²/0.003²) ≤ 2 %, so what is left
-  // of the drag is at most a tenth of the unweighted one. Both solvers take the loss and agree.
-  PerformerOptions options;
-  options.motion = PerformerMotion::kRom;
-  options.frames = 300;
-  const Performer p = GeneratePerformer(options);
-  const SkeletonJoint& truth = *p.truth.find("knee_l");
-  JointMotion motion = RelativeJointMotion(p.true_segments, truth.parent, truth.child);
-  const Eigen::Vector3d pivot = motion.child_origin;
-  const Eigen::Vector3d across = truth.axes[0].unitOrthogonal();
-  const DualQuaterniond bad =
-      DualQuaterniond::FromTranslation(pivot + Eigen::Vector3d(0.03, 0.0, 0.0)) *
-      DualQuaterniond::FromRotation(Eigen::Quaterniond(Eigen::AngleAxisd(10 * kDeg, across))) *
-      DualQuaterniond::FromTranslation(-pivot);
+  // A knee (T) seen exactly, except that every tenth frame's child pose is off by 10° about an
+  // axis across the first hinge and 3 cm (a marker swap, a bad cluster fit). Those samples'
+  // residuals are ~0.02–0.09 in the paper's metric against ~0 for the rest. Unweighted, they drag
+  // the structure; Cauchy with its scale at 0.003 weighs them by ρ' = 1/(1 + |r|²/0.003²) ≤ 2 %,
+  // so what is left of the drag is at most a tenth of the unweighted one. Both solvers take the
+  // loss and agree.
+  ExactKnee knee = MakeExactKnee();
+  const SkeletonJoint& truth = knee.truth;
+  JointMotion& motion = knee.motion;
+  const DualQuaterniond bad = PoseError(motion.child_origin, Eigen::Vector3d(0.03, 0.0, 0.0),
+                                        10 * kDeg, truth.axes[0].unitOrthogonal());
   for (std::size_t i = 5; i < motion.relative.size(); i += 10) {
     motion.relative[i] = motion.relative[i] * bad;
   }
   const JointEstimate start = EstimateJoint(truth.name, truth.type, motion);
   auto axis_error = [&](const JointSolution& s) {
-    return AxisAngle(s.joint.axes[0], truth.axes[0]);
+    return std::max(AxisAngle(s.joint.axes[0], truth.axes[0]),
+                    AxisAngle(s.joint.axes[1], truth.axes[1]));
+  };
+  auto centre_error = [&](const JointSolution& s) {
+    return (s.joint.center - truth.center).norm();
   };
   JointSynthesisOptions plain;
   JointSynthesisOptions robust;
@@ -134,8 +152,7 @@ TEST(SolveJoint, RobustLossKeepsBadFramesFromDraggingTheStructure) {
   ASSERT_TRUE(kept.report.converged) << kept.report.message;
   EXPECT_GT(axis_error(dragged), 0.05 * kDeg);  // the drag is there to be removed
   EXPECT_LE(axis_error(kept), 0.1 * axis_error(dragged));
-  EXPECT_LE(LineDistance(truth.center, kept.joint.center, kept.joint.axes[0]),
-            0.1 * LineDistance(truth.center, dragged.joint.center, dragged.joint.axes[0]) + 1e-5);
+  EXPECT_LE(centre_error(kept), 0.1 * centre_error(dragged) + 1e-5);
   EXPECT_NEAR(kept.report.final_cost, kept_blocks.report.final_cost,
               1e-6 * kept_blocks.report.final_cost);
   EXPECT_LE(AxisAngle(kept.joint.axes[0], kept_blocks.joint.axes[0]), 1e-3 * kDeg);
