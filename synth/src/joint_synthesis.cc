@@ -636,7 +636,10 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       // Ceres' last evaluation may have been a step it rejected: bring every sample's angles to
       // the accepted structure.
       for (const internal::ProjectedSamplesCost* cost : projected_costs) {
-        cost->SolveAnglesAt(projected_blocks.data());
+        if (cost->SolveAnglesAt(projected_blocks.data())) continue;
+        out.report.converged = false;
+        out.report.message += "; a frame's angles could not be solved at the final structure";
+        break;
       }
     }
 
