@@ -160,10 +160,11 @@ TEST(SolveJoint, RobustLossKeepsBadFramesFromDraggingTheStructure) {
 
 TEST(SolveJoint, ProjectedAndBlockSolversReachOneOptimum) {
   // Two solvers of one cost: the paper's shape (per-frame angle blocks, autodiff, Schur) and
-  // variable projection (closed-form derivatives). Each stops when the cost falls by less than
-  // 1e-9 of itself, which leaves it within sqrt(1e-9·m)·σ of the optimum for m residuals
-  // (cost − cost* = ½δᵀHδ against cost* ≈ ½σ_r²·m): 0.002σ here. So they must agree within
-  // 0.02σ of the uncertainty they report, and their final costs within 1e-8 of each other.
+  // variable projection (closed-form derivatives). Each stops once a step moved the structure by
+  // under 0.1σ, after which Gauss–Newton (at a rate of the residuals' size, ≲1e-2) leaves
+  // ~1e-3σ to go. So they must agree within 0.02σ of the uncertainty they report. Their costs
+  // lie above the optimum by ½δᵀHδ = (δ/σ)²·cost/ν for ν residuals less unknowns, so with
+  // δ ≤ 0.1σ even in the worst case they agree within 0.01/ν of the cost.
   PerformerOptions options;
   options.motion = PerformerMotion::kRom;
 #if defined(__SANITIZE_ADDRESS__)
@@ -193,7 +194,9 @@ TEST(SolveJoint, ProjectedAndBlockSolversReachOneOptimum) {
     for (std::size_t k = 0; k < u.axes_rad.size(); ++k) {
       EXPECT_LE(AxisAngle(fast.joint.axes[k], paper.joint.axes[k]), 0.02 * u.axes_rad[k]);
     }
-    EXPECT_NEAR(fast.report.final_cost, paper.report.final_cost, 1e-8 * paper.report.final_cost);
+    const double nu = (8.0 - truth.joint().dof()) * static_cast<double>(fast.frames.size());
+    EXPECT_NEAR(fast.report.final_cost, paper.report.final_cost,
+                0.01 / nu * paper.report.final_cost);
     // The same formula at (nearly) the same point: the σ's agree to their own rounding.
     EXPECT_NEAR(fast.uncertainty.centre_m, u.centre_m, 1e-3 * u.centre_m);
     EXPECT_NEAR(fast.uncertainty.line_m, u.line_m, 1e-3 * u.line_m);
