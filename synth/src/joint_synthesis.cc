@@ -751,6 +751,9 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     // The blocks' own cost functions, or the closed-form derivatives, at the solution.
     std::vector<ceres::ResidualBlockId> residual_blocks;
     problem.GetResidualBlocks(&residual_blocks);
+    // The structure's share of the residual, worked out once for every sample measured.
+    const internal::PreparedJoint prepared =
+        projected ? internal::PrepareJoint(at_solution) : internal::PreparedJoint{};
     const SampleEvaluator evaluate = [&](std::size_t index, Eigen::Matrix<double, 8, 1>* r,
                                          Eigen::MatrixXd* j_ambient, Eigen::MatrixXd* j_a) {
       const SampleBlock& sample = samples[index];
@@ -758,7 +761,7 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
         internal::ResidualVector residual;
         internal::AngleJacobian d_theta;
         internal::StructureJacobian d_structure;
-        internal::EvaluateJointResidual(at_solution, sample.data.vector8(), sample.theta, &residual,
+        internal::EvaluateJointResidual(prepared, sample.data.vector8(), sample.theta, &residual,
                                         &d_theta, &d_structure);
         *r = residual;
         *j_ambient = d_structure.leftCols(j_ambient->cols());
