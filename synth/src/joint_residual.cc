@@ -257,12 +257,13 @@ bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& da
   // Gauss–Newton converges linearly at a rate set by the residual (≲1e-2 for capture data) and
   // quadratically on exact data. The ratio of two successive steps measures that rate, so the
   // error left after a step is about step × ratio; below 1e-10 rad it moves the reduced cost by
-  // ~1e-20 per sample, far below any noise. A step under 1e-6 rad alone also ends it: the rate is
-  // at most ~|r| ≲ 1e-2, so the error left is under 1e-8 rad, and the residual carried across
-  // the step to first order is off by ~1e-12, which moves a sample's cost (~1e-6 on capture
-  // data) by ~1e-9 of itself, below the 0.1σ stop's 1e-6 and Ceres' own 1e-9 tolerance.
+  // ~1e-20 per sample, far below any noise. A step under 1e-5 rad alone also ends it: the rate is
+  // at most ~|r| ≲ 1e-2, so the error left is under 1e-7 rad; the residual carried across the
+  // step to first order is off by ~1e-10, which moves a sample's cost (~1e-6 on capture data) by
+  // ~2e-7 of itself, below the 0.1σ stop's 1e-6; and the structure derivative, 1e-5 stale,
+  // shifts the optimum by ~1e-5·√samples ≲ 1e-3 of its σ.
   constexpr double kErrorLeft = 1e-10;
-  constexpr double kStepTolerance = 1e-6;
+  constexpr double kStepTolerance = 1e-5;
   constexpr int kMaxSteps = 30;
   ResidualVector r;
   AngleJacobian own_j;

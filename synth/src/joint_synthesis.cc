@@ -7,11 +7,13 @@
 #include <humsynth/synth/joint_synthesis.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <memory>
 
 #include "internal/projected_samples_cost.h"
@@ -140,20 +142,32 @@ struct RevoluteResidual {
 // - Exact data (BVH joints, noise-free tests) keep iterating on rounding noise: stop once the mean
 //   squared residual per coefficient is at double rounding level (1e-28, i.e. residuals of
 //   ~1e-14).
-// - Noisy data: an accepted step that lowered the cost by Δc moved the structure by δ with
-//   ½δᵀHδ = Δc, which is (δ/σ)² = Δc·ν/c in units of the structure's own σ along δ (residual
-//   variance 2c/ν, ν the redundancy). Once a step is under 0.1σ, Gauss–Newton (linear at a rate
-//   of the residuals' size, ≲1e-2 here) leaves under 1e-3σ to go: stop rather than spend another
-//   pass over every sample to confirm it (Ceres' function tolerance would).
+// - Noisy data: the structure's own σ is the yardstick (residual variance 2c/ν, ν the
+//   redundancy). A step δ that lowers the cost by Δc = ½δᵀHδ is (δ/σ)² = Δc·ν/c long in σ.
+//   Stop once the Gauss–Newton step from the current point (the Newton decrement, when the
+//   solver can say it without another pass: `newton_step`) or the step just accepted is under
+//   0.1σ. The first leaves the point within ~0.1σ of the optimum, a 1 % rise of the error
+//   variance; the second, Gauss–Newton being linear at a rate of the residuals' size (≲1e-2
+//   here), within ~1e-3σ. Either saves the passes over every sample that Ceres' function
+//   tolerance needs to confirm it.
 class ConvergenceCallback : public ceres::IterationCallback {
  public:
-  ConvergenceCallback(std::size_t residuals, double redundancy)
-      : floor_(0.5 * 1e-28 * residuals), redundancy_(redundancy) {}
+  ConvergenceCallback(std::size_t residuals, double redundancy,
+                      std::function<double()> newton_step = nullptr)
+      : floor_(0.5 * 1e-28 * residuals),
+        redundancy_(redundancy),
+        newton_step_(std::move(newton_step)) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
     if (summary.cost <= floor_) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    if (redundancy_ <= 0) return ceres::SOLVER_CONTINUE;
     constexpr double kStepInSigma = 0.1;
-    if (summary.iteration > 0 && summary.step_is_successful && redundancy_ > 0 &&
-        summary.cost_change * redundancy_ <= kStepInSigma * kStepInSigma * summary.cost) {
+    constexpr double kBound = kStepInSigma * kStepInSigma;
+    if (summary.iteration > 0 && summary.step_is_successful &&
+        summary.cost_change * redundancy_ <= kBound * summary.cost) {
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    // (The decrement is in units of |r|² = 2c, hence ν/2c.)
+    if (newton_step_ && newton_step_() * redundancy_ <= kBound * 2 * summary.cost) {
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
     return ceres::SOLVER_CONTINUE;
@@ -162,18 +176,63 @@ class ConvergenceCallback : public ceres::IterationCallback {
  private:
   double floor_;
   double redundancy_;
+  std::function<double()> newton_step_;
 };
+
+// Eigenvalues below this fraction of the largest are numerically null: a symmetric JᵀJ summed over
+// thousands of samples carries rounding of about machine epsilon times its largest eigenvalue, so
+// 1e-10 leaves six orders of margin while keeping genuinely weak (but present) information.
+constexpr double kRankTolerance = 1e-10;
+
+// The Gauss–Newton step's decrease of |r|² from the point `blocks` hold, on the blocks'
+// manifolds (a step off them, like a quaternion's length, is none LM can take): the share of r̃
+// in the range of R·T, T the manifolds' tangent bases. NaN when `cost` did not last evaluate
+// there.
+double NewtonDecrement(const ceres::Problem& problem, const std::vector<double*>& blocks,
+                       const std::vector<int>& sizes, const internal::ProjectedSamplesCost& cost) {
+  Eigen::MatrixXd root;
+  Eigen::VectorXd residual;
+  if (!cost.LastInformationAt(blocks.data(), &root, &residual)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  std::vector<RowMajor> bases;
+  int columns = 0;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    if (problem.IsParameterBlockConstant(blocks[b])) {
+      bases.emplace_back(sizes[b], 0);
+    } else if (const ceres::Manifold* manifold = problem.GetManifold(blocks[b])) {
+      bases.emplace_back(sizes[b], manifold->TangentSize());
+      if (!manifold->PlusJacobian(blocks[b], bases.back().data())) {
+        return std::numeric_limits<double>::quiet_NaN();
+      }
+    } else {
+      bases.push_back(RowMajor::Identity(sizes[b], sizes[b]));
+    }
+    columns += static_cast<int>(bases.back().cols());
+  }
+  Eigen::MatrixXd tangent = Eigen::MatrixXd::Zero(root.cols(), columns);
+  for (std::size_t b = 0, row = 0, column = 0; b < bases.size(); ++b) {
+    tangent.block(row, column, bases[b].rows(), bases[b].cols()) = bases[b];
+    row += bases[b].rows();
+    column += bases[b].cols();
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(root * tangent, Eigen::ComputeThinU);
+  const Eigen::VectorXd& singular = svd.singularValues();
+  // Directions with σ² under kRankTolerance of the largest carry no information.
+  const double floor = std::sqrt(kRankTolerance) * (singular.size() ? singular[0] : 0.0);
+  double decrease = 0.0;
+  for (int k = 0; k < singular.size(); ++k) {
+    if (singular[k] > floor) decrease += std::pow(svd.matrixU().col(k).dot(residual), 2);
+  }
+  return decrease;
+}
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(const JointSynthesisOptions& options) {
   if (options.loss == "huber") return std::make_unique<ceres::HuberLoss>(options.loss_scale);
   if (options.loss == "cauchy") return std::make_unique<ceres::CauchyLoss>(options.loss_scale);
   return nullptr;
 }
-
-// Eigenvalues below this fraction of the largest are numerically null: a symmetric JᵀJ summed over
-// thousands of samples carries rounding of about machine epsilon times its largest eigenvalue, so
-// 1e-10 leaves six orders of margin while keeping genuinely weak (but present) information.
-constexpr double kRankTolerance = 1e-10;
 
 // Pseudo-inverse of a symmetric positive semi-definite matrix; `null_count` gets how many
 // eigenvalues fell below the rank threshold.
@@ -614,11 +673,22 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     const double structure_parameters = type == JointType::kRevolute ? 4 : dof == 2 ? 6 : 3;
     // (A robust loss's cost is no residual variance: bad frames would make σ look large and
     // end the fit early, so it is left to Ceres' tolerances.)
-    ConvergenceCallback converged(
-        8 * n, loss ? 0.0
-                    : 8.0 * samples.size() - static_cast<double>(samples.size()) * dof -
-                          structure_parameters -
-                          (options.child_offset ? internal::OffsetParameters(type).size() : 0.0));
+    const double redundancy =
+        loss ? 0.0
+             : 8.0 * samples.size() - static_cast<double>(samples.size()) * dof -
+                   structure_parameters -
+                   (options.child_offset ? internal::OffsetParameters(type).size() : 0.0);
+    std::function<double()> newton_step;
+    if (projected && projected_costs.size() == 1 && !loss) {
+      // The compressed cost keeps the Gauss–Newton information of the point Ceres stands on
+      // (its parameter blocks, kept current), so the step from there is known without a pass.
+      solver.update_state_every_iteration = true;
+      newton_step = [&problem, &projected_blocks, cost = projected_costs.front(), type] {
+        return NewtonDecrement(problem, projected_blocks, internal::StructureBlockSizes(type),
+                               *cost);
+      };
+    }
+    ConvergenceCallback converged(8 * n, redundancy, std::move(newton_step));
     solver.callbacks.push_back(&converged);
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);

@@ -292,4 +292,14 @@ bool ProjectedSamplesCost::SolveAnglesAt(double const* const* parameters) const 
   return true;
 }
 
+bool ProjectedSamplesCost::LastInformationAt(double const* const* parameters, Eigen::MatrixXd* root,
+                                             Eigen::VectorXd* residual) const {
+  if (!compressed_ || last_residuals_.empty()) return false;
+  if (Flatten(parameters, StructureBlockSizes(samples_->fixed.type)) != last_) return false;
+  *root = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      last_jacobian_.data(), num_residuals(), used_);
+  *residual = Eigen::Map<const Eigen::VectorXd>(last_residuals_.data(), num_residuals());
+  return true;
+}
+
 }  // namespace humsynth::synth::internal

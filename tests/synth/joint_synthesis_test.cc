@@ -160,11 +160,14 @@ TEST(SolveJoint, RobustLossKeepsBadFramesFromDraggingTheStructure) {
 
 TEST(SolveJoint, ProjectedAndBlockSolversReachOneOptimum) {
   // Two solvers of one cost: the paper's shape (per-frame angle blocks, autodiff, Schur) and
-  // variable projection (closed-form derivatives). Each stops once a step moved the structure by
-  // under 0.1σ, after which Gauss–Newton (at a rate of the residuals' size, ≲1e-2) leaves
-  // ~1e-3σ to go. So they must agree within 0.02σ of the uncertainty they report. Their costs
-  // lie above the optimum by ½δᵀHδ = (δ/σ)²·cost/ν for ν residuals less unknowns, so with
-  // δ ≤ 0.1σ even in the worst case they agree within 0.01/ν of the cost.
+  // variable projection (closed-form derivatives). The block solver stops once a step moved the
+  // structure by under 0.1σ, after which Gauss–Newton (at a rate of the residuals' size, ≲1e-2)
+  // leaves ~1e-3σ to go; the projected one also stops where its next Gauss–Newton step would be
+  // under 0.1σ, which leaves that step, 0.1σ, to go (good to the same rate). So they must agree
+  // within 0.12σ of the uncertainty they report (their σ's include the reference frame's noise,
+  // so they are at least the white-noise σ of the stop). Their costs lie above the optimum by
+  // ½δᵀHδ = (δ/σ)²·cost/ν for ν residuals less unknowns, so with δ ≤ 0.1σ (and the rate) they
+  // agree within 0.012/ν of the cost.
   PerformerOptions options;
   options.motion = PerformerMotion::kRom;
 #if defined(__SANITIZE_ADDRESS__)
@@ -187,16 +190,16 @@ TEST(SolveJoint, ProjectedAndBlockSolversReachOneOptimum) {
     const JointUncertainty& u = paper.uncertainty;
     if (truth.type == JointType::kRevolute) {
       EXPECT_LE(LineDistance(fast.joint.center, paper.joint.center, paper.joint.axes[0]),
-                0.02 * u.line_m);
+                0.12 * u.line_m);
     } else {
-      EXPECT_LE((fast.joint.center - paper.joint.center).norm(), 0.02 * u.centre_m);
+      EXPECT_LE((fast.joint.center - paper.joint.center).norm(), 0.12 * u.centre_m);
     }
     for (std::size_t k = 0; k < u.axes_rad.size(); ++k) {
-      EXPECT_LE(AxisAngle(fast.joint.axes[k], paper.joint.axes[k]), 0.02 * u.axes_rad[k]);
+      EXPECT_LE(AxisAngle(fast.joint.axes[k], paper.joint.axes[k]), 0.12 * u.axes_rad[k]);
     }
     const double nu = (8.0 - truth.joint().dof()) * static_cast<double>(fast.frames.size());
     EXPECT_NEAR(fast.report.final_cost, paper.report.final_cost,
-                0.01 / nu * paper.report.final_cost);
+                0.012 / nu * paper.report.final_cost);
     // The same formula at (nearly) the same point: the σ's agree to their own rounding.
     EXPECT_NEAR(fast.uncertainty.centre_m, u.centre_m, 1e-3 * u.centre_m);
     EXPECT_NEAR(fast.uncertainty.line_m, u.line_m, 1e-3 * u.line_m);

@@ -9,6 +9,7 @@
 
 #include <ceres/cost_function.h>
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <vector>
 
@@ -54,6 +55,12 @@ class ProjectedSamplesCost final : public ceres::CostFunction {
   /// Brings the samples' angles to the structure `parameters` (after the solve, whose last
   /// evaluation may have been a step Ceres rejected). False if a sample's solve fails.
   bool SolveAnglesAt(double const* const* parameters) const;
+
+  /// The compressed Gauss–Newton information of the last evaluation, R (parameters + 1 rows
+  /// × parameters, RᵀR = JᵀJ) and r̃ (Rᵀr̃ = Jᵀr, |r̃|² = |r|²), if it was at `parameters`;
+  /// false if not, or if this cost is not compressed.
+  bool LastInformationAt(double const* const* parameters, Eigen::MatrixXd* root,
+                         Eigen::VectorXd* residual) const;
 
  private:
   // Solves every sample's angles at `now` and, in `jacobian` (8·samples × used, when not null),
