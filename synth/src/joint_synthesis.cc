@@ -669,15 +669,19 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     solver.logging_type =
         std::getenv("HUMSYNTH_LM_TRACE") ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
     solver.minimizer_progress_to_stdout = std::getenv("HUMSYNTH_LM_TRACE") != nullptr;
-    // ν: residuals less the angles, the structure's tangent parameters and the offset's.
-    const double structure_parameters = type == JointType::kRevolute ? 4 : dof == 2 ? 6 : 3;
+    // ν: residuals less the angles and the structure's free tangent parameters (the problem's
+    // own count: a constant block has none, a manifold its tangent size).
     // (A robust loss's cost is no residual variance: bad frames would make σ look large and
     // end the fit early, so it is left to Ceres' tolerances.)
-    const double redundancy =
-        loss ? 0.0
-             : 8.0 * samples.size() - static_cast<double>(samples.size()) * dof -
-                   structure_parameters -
-                   (options.child_offset ? internal::OffsetParameters(type).size() : 0.0);
+    double structure_parameters = 0;
+    for (const double* block : projected ? projected_blocks : structure_blocks) {
+      if (!problem.HasParameterBlock(block) || problem.IsParameterBlockConstant(block)) continue;
+      structure_parameters += problem.ParameterBlockTangentSize(block);
+    }
+    const double redundancy = loss ? 0.0
+                                   : 8.0 * samples.size() -
+                                         static_cast<double>(samples.size()) * dof -
+                                         structure_parameters;
     std::function<double()> newton_step;
     if (projected && projected_costs.size() == 1 && !loss) {
       // The compressed cost keeps the Gauss–Newton information of the point Ceres stands on
