@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <limits>
@@ -144,19 +145,22 @@ struct RevoluteResidual {
 //   ~1e-14).
 // - Noisy data: the structure's own σ is the yardstick (residual variance 2c/ν, ν the
 //   redundancy). A step δ that lowers the cost by Δc = ½δᵀHδ is (δ/σ)² = Δc·ν/c long in σ.
-//   Stop once the Gauss–Newton step from the current point (the Newton decrement, when the
-//   solver can say it without another pass: `newton_step`) or the step just accepted is under
-//   0.1σ. The first leaves the point within ~0.1σ of the optimum, a 1 % rise of the error
-//   variance; the second, Gauss–Newton being linear at a rate of the residuals' size (≲1e-2
-//   here), within ~1e-3σ. Either saves the passes over every sample that Ceres' function
-//   tolerance needs to confirm it.
+//   Stop once the step just accepted, or the Gauss–Newton step from the current point (when
+//   the solver can say it without another pass: `newton_step`, the |r|² it would remove), is
+//   under 0.1σ. The first leaves ~1e-3σ to go, Gauss–Newton being linear at a rate ρ of the
+//   residuals' size (≲1e-2 here); the second ~0.1σ, a 1 % rise of the error variance.
+//   And once ρ is known, measured as the ratio of two successive Gauss–Newton steps (or handed
+//   over from a fit of a subset of the samples), a step with ρ·δ under 0.1σ is one to take
+//   without Ceres checking it by another pass: `take_step()` says so.
 class ConvergenceCallback : public ceres::IterationCallback {
  public:
   ConvergenceCallback(std::size_t residuals, double redundancy,
-                      std::function<double()> newton_step = nullptr)
+                      std::function<double()> newton_step = nullptr,
+                      double rate = std::numeric_limits<double>::quiet_NaN())
       : floor_(0.5 * 1e-28 * residuals),
         redundancy_(redundancy),
-        newton_step_(std::move(newton_step)) {}
+        newton_step_(std::move(newton_step)),
+        rate_(rate) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
     if (summary.cost <= floor_) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     if (redundancy_ <= 0) return ceres::SOLVER_CONTINUE;
@@ -166,17 +170,30 @@ class ConvergenceCallback : public ceres::IterationCallback {
         summary.cost_change * redundancy_ <= kBound * summary.cost) {
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
-    // (The decrement is in units of |r|² = 2c, hence ν/2c.)
-    if (newton_step_ && newton_step_() * redundancy_ <= kBound * 2 * summary.cost) {
+    if (!newton_step_ || (summary.iteration > 0 && !summary.step_is_successful)) {
+      return ceres::SOLVER_CONTINUE;
+    }
+    const double step = newton_step_() * redundancy_ / (2 * summary.cost);  // (δ/σ)²
+    if (!(step >= 0)) return ceres::SOLVER_CONTINUE;
+    if (previous_ > 0) rate_ = std::sqrt(step / previous_);
+    previous_ = step;
+    if (step <= kBound) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    if (rate_ * rate_ * step <= kBound) {
+      take_step_ = true;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
     return ceres::SOLVER_CONTINUE;
   }
+  bool take_step() const { return take_step_; }
+  double rate() const { return rate_; }
 
  private:
   double floor_;
   double redundancy_;
   std::function<double()> newton_step_;
+  double rate_;
+  double previous_ = 0.0;
+  bool take_step_ = false;
 };
 
 // Eigenvalues below this fraction of the largest are numerically null: a symmetric JᵀJ summed over
@@ -184,17 +201,18 @@ class ConvergenceCallback : public ceres::IterationCallback {
 // 1e-10 leaves six orders of margin while keeping genuinely weak (but present) information.
 constexpr double kRankTolerance = 1e-10;
 
-// The Gauss–Newton step's decrease of |r|² from the point `blocks` hold, on the blocks'
-// manifolds (a step off them, like a quaternion's length, is none LM can take): the share of r̃
-// in the range of R·T, T the manifolds' tangent bases. NaN when `cost` did not last evaluate
-// there.
-double NewtonDecrement(const ceres::Problem& problem, const std::vector<double*>& blocks,
-                       const std::vector<int>& sizes, const internal::ProjectedSamplesCost& cost) {
+// The Gauss–Newton step from the point `blocks` hold, on the blocks' manifolds (a step off
+// them, like a quaternion's length, is none LM can take), from the Gauss–Newton information
+// `cost` keeps of its last evaluation: δ = −(R·T)⁺·r̃, T the manifolds' tangent bases. Gives
+// the decrease of |r|² it promises (r̃'s share in the range of R·T), NaN when `cost` did not
+// last evaluate there; with `take`, also moves the blocks by it.
+double GaussNewtonStep(const ceres::Problem& problem, const std::vector<double*>& blocks,
+                       const std::vector<int>& sizes, const internal::ProjectedSamplesCost& cost,
+                       bool take = false) {
+  constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd root;
   Eigen::VectorXd residual;
-  if (!cost.LastInformationAt(blocks.data(), &root, &residual)) {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
+  if (!cost.LastInformationAt(blocks.data(), &root, &residual)) return kUnknown;
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   std::vector<RowMajor> bases;
   int columns = 0;
@@ -203,9 +221,7 @@ double NewtonDecrement(const ceres::Problem& problem, const std::vector<double*>
       bases.emplace_back(sizes[b], 0);
     } else if (const ceres::Manifold* manifold = problem.GetManifold(blocks[b])) {
       bases.emplace_back(sizes[b], manifold->TangentSize());
-      if (!manifold->PlusJacobian(blocks[b], bases.back().data())) {
-        return std::numeric_limits<double>::quiet_NaN();
-      }
+      if (!manifold->PlusJacobian(blocks[b], bases.back().data())) return kUnknown;
     } else {
       bases.push_back(RowMajor::Identity(sizes[b], sizes[b]));
     }
@@ -217,16 +233,37 @@ double NewtonDecrement(const ceres::Problem& problem, const std::vector<double*>
     row += bases[b].rows();
     column += bases[b].cols();
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(root * tangent, Eigen::ComputeThinU);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(root * tangent,
+                                              Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd& singular = svd.singularValues();
   // Directions with σ² under kRankTolerance of the largest carry no information.
   const double floor = std::sqrt(kRankTolerance) * (singular.size() ? singular[0] : 0.0);
   double decrease = 0.0;
+  Eigen::VectorXd step = Eigen::VectorXd::Zero(columns);
   for (int k = 0; k < singular.size(); ++k) {
-    if (singular[k] > floor) decrease += std::pow(svd.matrixU().col(k).dot(residual), 2);
+    if (!(singular[k] > floor)) continue;
+    const double along = svd.matrixU().col(k).dot(residual);
+    decrease += along * along;
+    step -= svd.matrixV().col(k) * (along / singular[k]);
+  }
+  if (!take || !step.allFinite()) return decrease;
+  for (std::size_t b = 0, column = 0; b < blocks.size(); column += bases[b].cols(), ++b) {
+    if (bases[b].cols() == 0) continue;
+    const Eigen::VectorXd delta = step.segment(column, bases[b].cols());
+    if (const ceres::Manifold* manifold = problem.GetManifold(blocks[b])) {
+      std::vector<double> moved(sizes[b]);
+      if (!manifold->Plus(blocks[b], delta.data(), moved.data())) return kUnknown;
+      std::copy(moved.begin(), moved.end(), blocks[b]);
+    } else {
+      Eigen::Map<Eigen::VectorXd>(blocks[b], sizes[b]) += delta;
+    }
   }
   return decrease;
 }
+
+// The subset the projected solver fits first (SolveJoint): large enough that its σ is within
+// a few of all samples' even for 3 unknowns a sample, small enough to cost a fraction of a pass.
+constexpr std::size_t kSubsetSamples = 200;
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(const JointSynthesisOptions& options) {
   if (options.loss == "huber") return std::make_unique<ceres::HuberLoss>(options.loss_scale);
@@ -646,15 +683,17 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
         problem.AddResidualBlock(projected_costs.back(), loss.get(), projected_blocks);
       }
     }
-    if (type == JointType::kUniversal) {
-      problem.SetManifold(rotation, new ceres::QuaternionManifold);
-    }
-    if (type == JointType::kRevolute) problem.SetManifold(line, new ceres::LineManifold<3>);
-    if (!options.child_offset) {
-      problem.SetParameterBlockConstant(projected ? used_offset : offset);
-    } else if (!projected) {
-      problem.SetManifold(offset, OffsetManifold(type));
-    }
+    // Unit axes on their manifolds; the paper's model holds the offset at zero.
+    const auto constrain = [&](ceres::Problem& p) {
+      if (type == JointType::kUniversal) p.SetManifold(rotation, new ceres::QuaternionManifold);
+      if (type == JointType::kRevolute) p.SetManifold(line, new ceres::LineManifold<3>);
+      if (!options.child_offset) {
+        p.SetParameterBlockConstant(projected ? used_offset : offset);
+      } else if (!projected) {
+        p.SetManifold(offset, OffsetManifold(type));
+      }
+    };
+    constrain(problem);
 
     ceres::Solver::Options solver;
     // The blocks' angles are eliminated frame by frame by the Schur complement; the projected
@@ -678,43 +717,86 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       if (!problem.HasParameterBlock(block) || problem.IsParameterBlockConstant(block)) continue;
       structure_parameters += problem.ParameterBlockTangentSize(block);
     }
-    const double redundancy = loss ? 0.0
-                                   : 8.0 * samples.size() -
-                                         static_cast<double>(samples.size()) * dof -
-                                         structure_parameters;
-    std::function<double()> newton_step;
-    if (projected && projected_costs.size() == 1 && !loss) {
-      // The compressed cost keeps the Gauss–Newton information of the point Ceres stands on
-      // (its parameter blocks, kept current), so the step from there is known without a pass.
-      solver.update_state_every_iteration = true;
-      newton_step = [&problem, &projected_blocks, cost = projected_costs.front(), type] {
-        return NewtonDecrement(problem, projected_blocks, internal::StructureBlockSizes(type),
-                               *cost);
+    const auto redundancy = [&](std::size_t count) {
+      return loss ? 0.0 : 8.0 * count - static_cast<double>(count) * dof - structure_parameters;
+    };
+    const std::vector<int> block_sizes = internal::StructureBlockSizes(type);
+    // The compressed cost keeps the Gauss–Newton information of the point Ceres stands on (its
+    // parameter blocks, kept current), so the step from there is known without a pass.
+    const bool compressed = projected && projected_costs.size() == 1 && !loss;
+    solver.update_state_every_iteration = compressed;
+    const auto newton_step = [&](const ceres::Problem& p,
+                                 const internal::ProjectedSamplesCost& cost) {
+      return [&p, &projected_blocks, &block_sizes, &cost] {
+        return GaussNewtonStep(p, projected_blocks, block_sizes, cost);
       };
-    }
-    ConvergenceCallback converged(8 * n, redundancy, std::move(newton_step));
-    solver.callbacks.push_back(&converged);
+    };
     ceres::Solver::Summary summary;
+    int iterations = 0;
+    double rate = std::numeric_limits<double>::quiet_NaN();
+    if (compressed && projection.data.size() >= 2 * kSubsetSamples) {
+      // Most of the way on an even subset: its optimum is within √(samples / subset) of the
+      // structure's σ of the optimum of all, close enough that one Gauss–Newton step over all
+      // samples, at the rate of convergence the subset's own steps measure, lands within 0.1σ
+      // (ConvergenceCallback). So every sample is solved about once instead of three times.
+      internal::ProjectedSamples subset;
+      subset.fixed = projection.fixed;
+      subset.angles = projection.angles;
+      const std::size_t stride = projection.data.size() / kSubsetSamples;
+      for (std::size_t i = 0; i < projection.data.size(); i += stride) {
+        subset.data.push_back(projection.data[i]);
+        subset.angle_offset.push_back(projection.angle_offset[i]);
+      }
+      ceres::Problem first(problem_options);
+      auto* cost = new internal::ProjectedSamplesCost(&subset, 0, subset.data.size(), true);
+      first.AddResidualBlock(cost, nullptr, projected_blocks);
+      constrain(first);
+      ceres::Solver::Options on_subset = solver;
+      ConvergenceCallback subset_converged(8 * subset.data.size(), redundancy(subset.data.size()),
+                                           newton_step(first, *cost));
+      on_subset.callbacks = {&subset_converged};
+      ceres::Solve(on_subset, &first, &summary);
+      iterations += static_cast<int>(summary.iterations.size()) - 1;
+      rate = subset_converged.rate();
+    }
+    ConvergenceCallback converged(
+        8 * n, redundancy(samples.size()),
+        compressed ? newton_step(problem, *projected_costs.front()) : std::function<double()>(),
+        rate);
+    solver.callbacks.push_back(&converged);
     ceres::Solve(solver, &problem, &summary);
 
     out.report.converged = summary.termination_type == ceres::CONVERGENCE ||
                            summary.termination_type == ceres::USER_SUCCESS;
-    out.report.iterations = static_cast<int>(summary.iterations.size()) - 1;
+    out.report.iterations = iterations + static_cast<int>(summary.iterations.size()) - 1;
     out.report.initial_cost = summary.initial_cost;
     out.report.final_cost = summary.final_cost;
     out.report.message = summary.message;
+    if (converged.take_step() &&
+        GaussNewtonStep(problem, projected_blocks, block_sizes, *projected_costs.front(),
+                        /*take=*/true) >= 0) {
+      ++out.report.iterations;
+      out.report.message += "; ended by one Gauss–Newton step within 0.1σ of the optimum";
+      if (solver.minimizer_progress_to_stdout) std::printf("%s\n", out.report.message.c_str());
+    }
     internal::JointParameters at_solution = projection.fixed;
     if (projected) {
       internal::BindParameters(projected_blocks.data(), &at_solution);
       std::copy(at_solution.offset, at_solution.offset + 6, offset);
-      // Ceres' last evaluation may have been a step it rejected: bring every sample's angles to
-      // the accepted structure.
+      // Ceres' last evaluation may have been a step it rejected, or the structure has taken a
+      // step of its own: bring every sample's angles to it.
+      double squares = 0.0;
       for (const internal::ProjectedSamplesCost* cost : projected_costs) {
-        if (cost->SolveAnglesAt(projected_blocks.data())) continue;
+        double own = 0.0;
+        if (cost->SolveAnglesAt(projected_blocks.data(), &own)) {
+          squares += own;
+          continue;
+        }
         out.report.converged = false;
         out.report.message += "; a frame's angles could not be solved at the final structure";
         break;
       }
+      if (!loss) out.report.final_cost = 0.5 * squares;
     }
 
     switch (type) {

@@ -18,6 +18,7 @@ struct SamplePass {
   const double* change;             ///< the parameters' change since `sensitivity` (used)
   double* sensitivity;              ///< per sample, Dof × Pad
   bool compressed;
+  bool angles_only;   ///< solve the angles and sum |r|², nothing else
   double* residuals;  ///< uncompressed: 8 per sample
   double* jacobian;   ///< uncompressed: 8 per sample × used, row-major
 };
@@ -51,11 +52,12 @@ bool RunSamples(const SamplePass& pass, Eigen::MatrixXd* normal_out, Eigen::Vect
       const Eigen::Matrix<double, Dof, 1> step = response * change;
       for (int k = 0; k < Dof; ++k) theta[k] += step[k];
     }
-    if (!SolveSampleAngles(*pass.parameters, pass.samples->data[i], theta, &r, &j_theta, &j_s,
-                           pass.predict)) {
+    if (!SolveSampleAngles(*pass.parameters, pass.samples->data[i], theta, &r, &j_theta,
+                           pass.angles_only ? nullptr : &j_s, pass.predict)) {
       return false;
     }
     *squares += r.squaredNorm();
+    if (pass.angles_only) continue;
     for (int k = 0; k < used; ++k) j.col(k) = j_s.col((*pass.columns)[k]);
     const Eigen::Matrix<double, 8, Dof> a = j_theta.template leftCols<Dof>();
     const Eigen::Matrix<double, Dof, Dof> inverse = (a.transpose() * a).inverse();
@@ -154,7 +156,7 @@ std::vector<double> Flatten(double const* const* parameters, const std::vector<i
 }  // namespace
 
 bool ProjectedSamplesCost::EvaluateSamples(const std::vector<double>& now, double* residuals,
-                                           double* jacobian) const {
+                                           double* jacobian, double* squares_out) const {
   JointParameters p = samples_->fixed;
   const std::vector<int> sizes = StructureBlockSizes(p.type);
   std::vector<const double*> blocks;
@@ -180,9 +182,10 @@ bool ProjectedSamplesCost::EvaluateSamples(const std::vector<double>& now, doubl
     sensitivity_.assign(count * stride, 0.0);
   }
   const PreparedJoint prepared = PrepareJoint(p);
-  const SamplePass pass{&prepared,   samples_,  begin_,        end_,
-                        &columns,    predict,   change.data(), sensitivity_.data(),
-                        compressed_, residuals, jacobian};
+  const bool angles_only = !residuals;
+  const SamplePass pass{&prepared,   samples_,    begin_,    end_,    &columns,
+                        predict,     change.data(), sensitivity_.data(), compressed_,
+                        angles_only, residuals,   jacobian};
   Eigen::MatrixXd normal;
   Eigen::VectorXd gradient;
   double squares = 0.0;
@@ -202,7 +205,8 @@ bool ProjectedSamplesCost::EvaluateSamples(const std::vector<double>& now, doubl
       break;
   }
   if (!ok) return false;
-  if (!compressed_) return true;
+  *squares_out = squares;
+  if (angles_only || !compressed_) return true;
 
   // The samples' Gauss–Newton information in used + 1 numbers: a square root R of JᵀJ
   // (RᵀR = JᵀJ), r̃ with Rᵀr̃ = Jᵀr, and one last residual carrying the rest of |r|², so the
@@ -235,9 +239,10 @@ bool ProjectedSamplesCost::Evaluate(double const* const* parameters, double* res
     // whose gain is below tolerance, and then returns the point before it (SolveAnglesAt).
     KeepAngles(&kept_angles_);
     kept_ = last_;
+    kept_squares_ = last_squares_;
     last_residuals_.assign(num_residuals(), 0.0);
     last_jacobian_.assign(static_cast<std::size_t>(num_residuals()) * used_, 0.0);
-    if (!EvaluateSamples(now, last_residuals_.data(), last_jacobian_.data())) {
+    if (!EvaluateSamples(now, last_residuals_.data(), last_jacobian_.data(), &last_squares_)) {
       last_.clear();
       last_residuals_.clear();
       sensitivity_.clear();
@@ -274,21 +279,24 @@ void ProjectedSamplesCost::RestoreAngles(const std::vector<double>& angles) cons
   }
 }
 
-bool ProjectedSamplesCost::SolveAnglesAt(double const* const* parameters) const {
+bool ProjectedSamplesCost::SolveAnglesAt(double const* const* parameters, double* squares) const {
   const std::vector<double> now = Flatten(parameters, StructureBlockSizes(samples_->fixed.type));
-  if (now == last_ && !last_residuals_.empty()) return true;
-  if (now == kept_ && !kept_.empty()) {
+  double sum = 0.0;
+  if (now == last_ && !last_residuals_.empty()) {
+    sum = last_squares_;
+  } else if (now == kept_ && !kept_.empty()) {
     RestoreAngles(kept_angles_);
-    last_.clear();  // (the cached evaluation is no longer the angles')
+    sum = kept_squares_;
+  } else if (!EvaluateSamples(now, nullptr, nullptr, &sum)) {
+    return false;
+  }
+  // (The cached evaluation, if any, is no longer the angles'.)
+  if (now != last_) {
+    last_.clear();
     last_residuals_.clear();
     sensitivity_.clear();
-    return true;
   }
-  std::vector<double> residuals(num_residuals()), jacobian(num_residuals() * used_);
-  if (!EvaluateSamples(now, residuals.data(), jacobian.data())) return false;
-  last_ = now;
-  last_residuals_ = std::move(residuals);
-  last_jacobian_ = std::move(jacobian);
+  if (squares) *squares = sum;
   return true;
 }
 

@@ -171,7 +171,7 @@ TEST(SolveJoint, ProjectedAndBlockSolversReachOneOptimum) {
   PerformerOptions options;
   options.motion = PerformerMotion::kRom;
 #if defined(__SANITIZE_ADDRESS__)
-  options.frames = 120;  // the same paths; the block solver's autodiff is slow at -O0
+  options.frames = 120;  // the same paths; the block solver's autodiff is slow sanitized
 #else
   options.frames = 600;
 #endif

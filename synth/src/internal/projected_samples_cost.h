@@ -53,8 +53,10 @@ class ProjectedSamplesCost final : public ceres::CostFunction {
                 double** jacobians) const override;
 
   /// Brings the samples' angles to the structure `parameters` (after the solve, whose last
-  /// evaluation may have been a step Ceres rejected). False if a sample's solve fails.
-  bool SolveAnglesAt(double const* const* parameters) const;
+  /// evaluation may have been a step Ceres rejected, or after a step taken without Ceres),
+  /// starting from their first-order prediction, and gives the samples' |r|² there. No
+  /// derivatives of the structure: a third of an evaluation. False if a sample's solve fails.
+  bool SolveAnglesAt(double const* const* parameters, double* squares = nullptr) const;
 
   /// The compressed Gauss–Newton information of the last evaluation, R (parameters + 1 rows
   /// × parameters, RᵀR = JᵀJ) and r̃ (Rᵀr̃ = Jᵀr, |r̃|² = |r|²), if it was at `parameters`;
@@ -63,9 +65,11 @@ class ProjectedSamplesCost final : public ceres::CostFunction {
                          Eigen::VectorXd* residual) const;
 
  private:
-  // Solves every sample's angles at `now` and, in `jacobian` (8·samples × used, when not null),
-  // writes the projected Jacobian, or with `compressed_` accumulates its normal equations.
-  bool EvaluateSamples(const std::vector<double>& now, double* residuals, double* jacobian) const;
+  // Solves every sample's angles at `now`, sums their |r|² into `squares` and writes the
+  // residuals and the projected Jacobian (8·samples × used), or with `compressed_` their
+  // square-root information. Null `residuals` and `jacobian`: the angles and |r|² only.
+  bool EvaluateSamples(const std::vector<double>& now, double* residuals, double* jacobian,
+                       double* squares) const;
 
   void KeepAngles(std::vector<double>* angles) const;
   void RestoreAngles(const std::vector<double>& angles) const;
@@ -79,12 +83,14 @@ class ProjectedSamplesCost final : public ceres::CostFunction {
   mutable std::vector<double> last_;            ///< the parameters of the last evaluation
   mutable std::vector<double> last_residuals_;  ///< its residuals and Jacobian (row-major,
   mutable std::vector<double> last_jacobian_;   ///< residuals × used)
+  mutable double last_squares_ = 0.0;           ///< and the samples' |r|²
   // dθ/d(parameters) of each sample at `last_` (dof × used, column-major), so the next
   // evaluation starts each sample's angles at their first-order prediction and Gauss–Newton
   // has only second-order error left to remove: one step instead of two or three.
   mutable std::vector<double> sensitivity_;
   mutable std::vector<double> kept_;         ///< the evaluation before the last one
   mutable std::vector<double> kept_angles_;  ///< and the samples' angles there
+  mutable double kept_squares_ = 0.0;        ///< and |r|²
 };
 
 }  // namespace humsynth::synth::internal
