@@ -136,8 +136,9 @@ TEST(Cli, SynthSolverPicksTheProblemShapeAndRefusesOthers) {
 
 TEST(Cli, SynthSaysWhatTheDataCannotTellAndComparesTopologies) {
 #if defined(__SANITIZE_ADDRESS__)
-  // --compare-topologies solves every joint four times: minutes at -O0; the release run checks it.
-  GTEST_SKIP() << "runs in the release build only (too slow under -O0 sanitizers)";
+  // --compare-topologies solves every joint four times: minutes under the sanitizers; the release
+  // run checks it.
+  GTEST_SKIP() << "runs in the release build only (too slow under the sanitizers)";
 #endif
   const std::string dir = TempDir("topologies");
   ASSERT_EQ(RunHumsynth("generate --motion rom --frames 120 -o " + dir + "/in").status, 0);

@@ -24,8 +24,8 @@ using humsynth::testing::RunHumsynth;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-// The captures here are 30-40 frames: the sanitizer suite runs them through the -O0 program, where
-// each run costs seconds; what they check (folders, exit codes, messages) needs no more.
+// The captures here are 30-40 frames: the sanitizer suite runs them through the sanitized program,
+// where each run costs seconds; what they check (folders, exit codes, messages) needs no more.
 fs::path FreshDir(const std::string& name) {
   const fs::path dir = fs::path("/tmp") / ("humsynth_run_cli_test_" + name);
   fs::remove_all(dir);

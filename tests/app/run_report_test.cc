@@ -37,7 +37,7 @@ class RunReportTest : public ::testing::Test {
     fs::remove_all(*dir_);
     synth::PerformerOptions performer;
     performer.frames =
-        40;  // each test's process repeats this; under -O0 sanitizers ~1 s / 10 frames
+        40;  // each test's process repeats this; under the sanitizers ~1 s / 10 frames
     performer.noise_mm = 0.5;
     synth::WritePerformer(synth::GeneratePerformer(performer), (*dir_ / "in").string());
     SynthOptions options;

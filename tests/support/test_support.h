@@ -26,13 +26,13 @@ inline std::filesystem::path SharedDir() {
 }
 
 /// Skips the current test, saying why, when the shared captures are absent.
-// Statistical tests that solve whole noisy skeletons take seconds in release and up to twenty
-// minutes under the asan preset (-O0 autodiff), which would sink CI. Their code paths are the
+// Statistical tests that solve whole noisy skeletons take seconds in release and many
+// minutes under the asan preset (sanitized autodiff), which would sink CI. Their code paths are the
 // same ones the small exact tests drive under the sanitizers; the statistics are checked in the
 // release run, so the sanitizer run skips them.
 #if defined(__SANITIZE_ADDRESS__)
 #define HUMSYNTH_SKIP_UNDER_SANITIZERS()                                                  \
-  GTEST_SKIP() << "statistical test: runs in the release build only (too slow under -O0 " \
+  GTEST_SKIP() << "statistical test: runs in the release build only (too slow under the " \
                   "sanitizers)"
 #else
 #define HUMSYNTH_SKIP_UNDER_SANITIZERS() static_cast<void>(0)
