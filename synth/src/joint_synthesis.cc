@@ -156,11 +156,13 @@ class ConvergenceCallback : public ceres::IterationCallback {
  public:
   ConvergenceCallback(std::size_t residuals, double redundancy,
                       std::function<double()> newton_step = nullptr,
-                      double rate = std::numeric_limits<double>::quiet_NaN())
+                      double rate = std::numeric_limits<double>::quiet_NaN(),
+                      bool may_take_step = true)
       : floor_(0.5 * 1e-28 * residuals),
         redundancy_(redundancy),
         newton_step_(std::move(newton_step)),
-        rate_(rate) {}
+        rate_(rate),
+        may_take_step_(may_take_step) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
     if (summary.cost <= floor_) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     if (redundancy_ <= 0) return ceres::SOLVER_CONTINUE;
@@ -178,7 +180,7 @@ class ConvergenceCallback : public ceres::IterationCallback {
     if (previous_ > 0) rate_ = std::sqrt(step / previous_);
     previous_ = step;
     if (step <= kBound) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-    if (rate_ * rate_ * step <= kBound) {
+    if (may_take_step_ && rate_ * rate_ * step <= kBound) {
       take_step_ = true;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
@@ -192,6 +194,7 @@ class ConvergenceCallback : public ceres::IterationCallback {
   double redundancy_;
   std::function<double()> newton_step_;
   double rate_;
+  bool may_take_step_;
   double previous_ = 0.0;
   bool take_step_ = false;
 };
@@ -772,31 +775,65 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     out.report.initial_cost = summary.initial_cost;
     out.report.final_cost = summary.final_cost;
     out.report.message = summary.message;
-    if (converged.take_step() &&
-        GaussNewtonStep(problem, projected_blocks, block_sizes, *projected_costs.front(),
-                        /*take=*/true) >= 0) {
-      ++out.report.iterations;
-      out.report.message += "; ended by one Gauss–Newton step within 0.1σ of the optimum";
-      if (solver.minimizer_progress_to_stdout) std::printf("%s\n", out.report.message.c_str());
-    }
     internal::JointParameters at_solution = projection.fixed;
     if (projected) {
-      internal::BindParameters(projected_blocks.data(), &at_solution);
-      std::copy(at_solution.offset, at_solution.offset + 6, offset);
-      // Ceres' last evaluation may have been a step it rejected, or the structure has taken a
-      // step of its own: bring every sample's angles to it.
-      double squares = 0.0;
-      for (const internal::ProjectedSamplesCost* cost : projected_costs) {
-        double own = 0.0;
-        if (cost->SolveAnglesAt(projected_blocks.data(), &own)) {
-          squares += own;
-          continue;
+      // Ceres' last evaluation may have been a step it rejected, or the structure takes a step
+      // of its own below: bring every sample's angles to where the blocks are, and sum |r|².
+      const auto solve_angles = [&](double* squares) {
+        *squares = 0.0;
+        for (const internal::ProjectedSamplesCost* cost : projected_costs) {
+          double own = 0.0;
+          if (!cost->SolveAnglesAt(projected_blocks.data(), &own)) return false;
+          *squares += own;
         }
+        return true;
+      };
+      double squares = 0.0;
+      bool solved = false;
+      if (converged.take_step()) {
+        std::vector<double> before;
+        for (std::size_t b = 0; b < projected_blocks.size(); ++b) {
+          before.insert(before.end(), projected_blocks[b], projected_blocks[b] + block_sizes[b]);
+        }
+        const double promised = GaussNewtonStep(problem, projected_blocks, block_sizes,
+                                                *projected_costs.front(), /*take=*/true);
+        solved = promised >= 0 && solve_angles(&squares);
+        // The angles' pass is the check Ceres would have made: the step must bring at least
+        // half the decrease Gauss–Newton promised. If not (the rate misjudged), LM goes on from
+        // the better point, taking no unchecked step.
+        if (solved && 2 * summary.final_cost - squares >= 0.5 * promised) {
+          ++out.report.iterations;
+          out.report.message += "; ended by one Gauss–Newton step within 0.1σ of the optimum";
+          if (solver.minimizer_progress_to_stdout) {
+            std::printf("%s\n", out.report.message.c_str());
+          }
+        } else {
+          if (!solved || squares > 2 * summary.final_cost) {
+            for (std::size_t b = 0, first = 0; b < projected_blocks.size();
+                 first += block_sizes[b], ++b) {
+              std::copy(before.begin() + first, before.begin() + first + block_sizes[b],
+                        projected_blocks[b]);
+            }
+          }
+          ConvergenceCallback checked(8 * n, redundancy(samples.size()),
+                                      newton_step(problem, *projected_costs.front()), rate,
+                                      /*may_take_step=*/false);
+          solver.callbacks = {&checked};
+          ceres::Solve(solver, &problem, &summary);
+          out.report.converged = summary.termination_type == ceres::CONVERGENCE ||
+                                 summary.termination_type == ceres::USER_SUCCESS;
+          out.report.iterations += static_cast<int>(summary.iterations.size()) - 1;
+          out.report.message = summary.message;
+          solved = false;
+        }
+      }
+      if (!solved && !solve_angles(&squares)) {
         out.report.converged = false;
         out.report.message += "; a frame's angles could not be solved at the final structure";
-        break;
       }
       if (!loss) out.report.final_cost = 0.5 * squares;
+      internal::BindParameters(projected_blocks.data(), &at_solution);
+      std::copy(at_solution.offset, at_solution.offset + 6, offset);
     }
 
     switch (type) {
