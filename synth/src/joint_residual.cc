@@ -274,9 +274,9 @@ bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& da
   }
   // The structure derivative is wanted only at the last step's start. A step is likely the
   // last when the start was predicted to first order (`near`) or the previous step was under
-  // 1e-4 rad (at rates ≲1e-3 the next is then under the tolerance); a guess that turns out wrong
+  // 1e-3 rad (at rates ≲1e-2 the next is then under the tolerance); a guess that turns out wrong
   // costs one more evaluation at the end.
-  constexpr double kLikelyLast = 1e-4;
+  constexpr double kLikelyLast = 1e-3;
   double previous = near ? 0.0 : 1.0;
   for (int step = 0; step < kMaxSteps; ++step) {
     const bool last_chance = step + 1 == kMaxSteps;
