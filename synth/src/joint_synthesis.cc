@@ -357,13 +357,14 @@ struct StructureBlocks {
 };
 
 // The covariance of the structure's tangent step with the angles eliminated (JointUncertainty).
+// `all_squares`: Σ|r|² over every sample at the solution, or negative if not known.
 JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& structure,
                                     const std::vector<SampleBlock>& samples,
                                     const SampleEvaluator& evaluate,
                                     const ceres::LossFunction* loss,
                                     const std::array<Eigen::Vector3d, 2>& axes_world,
                                     const Eigen::Vector3d& p_parent, const Eigen::Vector3d& p_child,
-                                    double dual_weight) {
+                                    double dual_weight, double all_squares) {
   JointUncertainty out;
   const int dof = DegreesOfFreedom(type);
   const int ambient = static_cast<int>(structure.tangent.rows());
@@ -383,9 +384,11 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
   // Every term below is a sum over samples whose σ's need two digits, not sixteen: past
   // kUncertaintySamples an even subset stands for all of them, each term scaled by n / used.
   // The information terms vary smoothly along a capture, so an even subset sums them like a
-  // quadrature, far better than 1 %; the residual variance from 150 samples' 8 coefficients has
-  // a relative error of √(2/1200) ≈ 4 %, 2 % on σ.
-  constexpr std::size_t kUncertaintySamples = 150;
+  // quadrature, far better than 1 %. The residual variance is all samples' own (`all_squares`,
+  // Σ|r|² at the solution) when the solver knows it, as it does without a robust loss; else,
+  // and for the split of the reference poses' noise below, 100 samples' 4 coefficients a part
+  // give √(2/400) ≈ 7 % on a variance, 3.5 % on a σ.
+  constexpr std::size_t kUncertaintySamples = 100;
   const std::size_t stride = std::max<std::size_t>(1, n / kUncertaintySamples);
   const double scale = static_cast<double>(n) / static_cast<double>((n + stride - 1) / stride);
   // Fixed sizes padded with zeros (T's 13 ambient and 12 tangent parameters, 3 angles are the
@@ -439,7 +442,7 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
   }
   h = h_sum.topLeftCorner(p, p);
   reference = reference_sum.topRows(p);
-  const double variance = weighted_squares / redundancy;
+  const double variance = (all_squares >= 0 ? all_squares : weighted_squares) / redundancy;
   if (structure.nuisance > 0) {
     // Marginalise the offset: H ← A − B·C⁺·Bᵀ and the reference term likewise, so what the
     // offset absorbs (the child's reference noise) stays out of the structure's σ, and the
@@ -979,9 +982,9 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       *j_a = storage.back();
       return true;
     };
-    out.uncertainty =
-        MeasureUncertainty(type, structure, samples, evaluate, loss.get(), axes_world,
-                           motion.parent_origin - o, motion.child_origin - o, dual_weight);
+    out.uncertainty = MeasureUncertainty(type, structure, samples, evaluate, loss.get(), axes_world,
+                                         motion.parent_origin - o, motion.child_origin - o,
+                                         dual_weight, loss ? -1.0 : 2 * out.report.final_cost);
   }
 
   out.errors = MeasureJointErrors(out.joint, out.angles, motion.relative, motion.child_origin,
