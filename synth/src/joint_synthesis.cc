@@ -7,7 +7,6 @@
 #include <humsynth/synth/joint_synthesis.h>
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -204,6 +203,35 @@ class ConvergenceCallback : public ceres::IterationCallback {
 // 1e-10 leaves six orders of margin while keeping genuinely weak (but present) information.
 constexpr double kRankTolerance = 1e-10;
 
+// The subset the projected solver fits first (SolveJoint): large enough that its σ is within
+// a few of all samples' even for 3 unknowns a sample, small enough to cost a fraction of a pass.
+constexpr std::size_t kSubsetSamples = 200;
+
+std::unique_ptr<ceres::LossFunction> MakeLoss(const JointSynthesisOptions& options) {
+  if (options.loss == "huber") return std::make_unique<ceres::HuberLoss>(options.loss_scale);
+  if (options.loss == "cauchy") return std::make_unique<ceres::CauchyLoss>(options.loss_scale);
+  return nullptr;
+}
+
+// Pseudo-inverse of a symmetric positive semi-definite matrix; `null_count` gets how many
+// eigenvalues fell below the rank threshold.
+Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& a, int* null_count = nullptr) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(a);
+  const Eigen::VectorXd& lambda = eig.eigenvalues();
+  const double top = lambda.size() ? std::max(lambda.maxCoeff(), 0.0) : 0.0;
+  Eigen::VectorXd inverse = Eigen::VectorXd::Zero(lambda.size());
+  int nulls = 0;
+  for (Eigen::Index k = 0; k < lambda.size(); ++k) {
+    if (top > 0 && lambda[k] > kRankTolerance * top) {
+      inverse[k] = 1.0 / lambda[k];
+    } else {
+      ++nulls;
+    }
+  }
+  if (null_count) *null_count = nulls;
+  return eig.eigenvectors() * inverse.asDiagonal() * eig.eigenvectors().transpose();
+}
+
 // The Gauss–Newton step from the point `blocks` hold, on the blocks' manifolds (a step off
 // them, like a quaternion's length, is none LM can take), from the Gauss–Newton information
 // `cost` keeps of its last evaluation: δ = −(R·T)⁺·r̃, T the manifolds' tangent bases. Gives
@@ -236,19 +264,10 @@ double GaussNewtonStep(const ceres::Problem& problem, const std::vector<double*>
     row += bases[b].rows();
     column += bases[b].cols();
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(root * tangent,
-                                              Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::VectorXd& singular = svd.singularValues();
-  // Directions with σ² under kRankTolerance of the largest carry no information.
-  const double floor = std::sqrt(kRankTolerance) * (singular.size() ? singular[0] : 0.0);
-  double decrease = 0.0;
-  Eigen::VectorXd step = Eigen::VectorXd::Zero(columns);
-  for (int k = 0; k < singular.size(); ++k) {
-    if (!(singular[k] > floor)) continue;
-    const double along = svd.matrixU().col(k).dot(residual);
-    decrease += along * along;
-    step -= svd.matrixV().col(k) * (along / singular[k]);
-  }
+  const Eigen::MatrixXd a = root * tangent;
+  const Eigen::VectorXd gradient = a.transpose() * residual;
+  const Eigen::VectorXd step = -PseudoInverse(a.transpose() * a) * gradient;
+  const double decrease = -gradient.dot(step);
   if (!take || !step.allFinite()) return decrease;
   for (std::size_t b = 0, column = 0; b < blocks.size(); column += bases[b].cols(), ++b) {
     if (bases[b].cols() == 0) continue;
@@ -262,35 +281,6 @@ double GaussNewtonStep(const ceres::Problem& problem, const std::vector<double*>
     }
   }
   return decrease;
-}
-
-// The subset the projected solver fits first (SolveJoint): large enough that its σ is within
-// a few of all samples' even for 3 unknowns a sample, small enough to cost a fraction of a pass.
-constexpr std::size_t kSubsetSamples = 200;
-
-std::unique_ptr<ceres::LossFunction> MakeLoss(const JointSynthesisOptions& options) {
-  if (options.loss == "huber") return std::make_unique<ceres::HuberLoss>(options.loss_scale);
-  if (options.loss == "cauchy") return std::make_unique<ceres::CauchyLoss>(options.loss_scale);
-  return nullptr;
-}
-
-// Pseudo-inverse of a symmetric positive semi-definite matrix; `null_count` gets how many
-// eigenvalues fell below the rank threshold.
-Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& a, int* null_count = nullptr) {
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(a);
-  const Eigen::VectorXd& lambda = eig.eigenvalues();
-  const double top = lambda.size() ? std::max(lambda.maxCoeff(), 0.0) : 0.0;
-  Eigen::VectorXd inverse = Eigen::VectorXd::Zero(lambda.size());
-  int nulls = 0;
-  for (Eigen::Index k = 0; k < lambda.size(); ++k) {
-    if (top > 0 && lambda[k] > kRankTolerance * top) {
-      inverse[k] = 1.0 / lambda[k];
-    } else {
-      ++nulls;
-    }
-  }
-  if (null_count) *null_count = nulls;
-  return eig.eigenvectors() * inverse.asDiagonal() * eig.eigenvectors().transpose();
 }
 
 // σ along the largest principal direction of a covariance block, and that direction.
