@@ -731,10 +731,11 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     int iterations = 0;
     double rate = std::numeric_limits<double>::quiet_NaN();
     if (compressed && projection.data.size() >= 2 * kSubsetSamples) {
-      // Most of the way on an even subset: its optimum is within √(samples / subset) of the
-      // structure's σ of the optimum of all, close enough that one Gauss–Newton step over all
-      // samples, at the rate of convergence the subset's own steps measure, lands within 0.1σ
-      // (ConvergenceCallback). So every sample is solved about once instead of three times.
+      // Most of the way on every k-th sample (200 to 400 of them): the subset's optimum is a
+      // few of the structure's σ from the optimum of all, close enough that one Gauss–Newton
+      // step over all samples, at the rate of convergence the subset's own steps measure, lands
+      // within 0.1σ (ConvergenceCallback). So every sample is solved once with derivatives and
+      // once without (the final angles), instead of three or four times with.
       internal::ProjectedSamples subset;
       subset.fixed = projection.fixed;
       subset.angles = projection.angles;
