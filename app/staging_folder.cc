@@ -1,8 +1,10 @@
 #include "staging_folder.h"
 
 #include <humsynth/synth/input_error.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -16,6 +18,26 @@ fs::path Sibling(const fs::path& dir, const std::string& suffix) {
   fs::path clean = dir;
   if (!clean.has_filename()) clean = clean.parent_path();  // "out/" names the folder "out"
   return clean.parent_path() / (clean.filename().string() + suffix);
+}
+
+// Removes `target`'s staging siblings `NAME.tmp-<pid>` whose process is gone: what a run killed
+// before its destructor could run (Ctrl-C, kill) leaves. A live process's staging folder, and
+// anything not named exactly so, is left alone.
+void RemoveStaleStaging(const fs::path& target) {
+  const std::string prefix = target.filename().string() + ".tmp-";
+  std::error_code ec;
+  fs::directory_iterator it(target.parent_path().empty() ? fs::path(".") : target.parent_path(),
+                            ec);
+  for (; !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid <= 0 || kill(pid, 0) == 0 || errno != ESRCH) continue;
+    std::error_code ignored;
+    fs::remove_all(it->path(), ignored);
+  }
 }
 
 }  // namespace
@@ -44,6 +66,7 @@ StagingFolder::StagingFolder(fs::path dir, bool replace, const std::vector<std::
                        "the folder yourself or choose another -o");
     }
   }
+  RemoveStaleStaging(target_);
   staging_ = Sibling(target_, ".tmp-" + std::to_string(getpid()));
   std::error_code ec;
   fs::remove_all(staging_, ec);  // a leftover of an earlier process that had our pid

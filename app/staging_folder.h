@@ -9,8 +9,9 @@ namespace humsynth::app {
 /// An output folder that appears whole or not at all: everything is written into a temporary
 /// sibling `DIR.tmp-<pid>` and Commit() renames it to DIR (one rename(2) on the same filesystem).
 /// Until then DIR is untouched; a staging folder never committed is removed by the destructor,
-/// so a failed or interrupted run leaves no half-written DIR (a killed process may leave its
-/// `.tmp-<pid>` sibling, never DIR itself).
+/// so a failed or interrupted run leaves no half-written DIR. A killed process (Ctrl-C) leaves
+/// its `.tmp-<pid>` sibling, never DIR itself; the next run for DIR removes the siblings of
+/// processes that are gone.
 class StagingFolder {
  public:
   /// Throws InputError when `dir` exists and `replace` is false (saying to pass --force or to

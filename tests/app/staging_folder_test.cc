@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <humsynth/synth/atomic_file.h>
 #include <humsynth/synth/input_error.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <stdexcept>
@@ -48,6 +50,36 @@ TEST(StagingFolder, AFailedRunLeavesNeitherFolderNorStaging) {
   }
   EXPECT_FALSE(fs::exists(dir));
   EXPECT_FALSE(fs::exists(staged));
+}
+
+// A pid no process has: a child that has exited and been waited for (pids are reused only after
+// the kernel has cycled through the rest of the range).
+pid_t DeadPid() {
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return child;
+}
+
+TEST(StagingFolder, AKilledRunsLeftoverIsRemovedByTheNextRunAndALiveOnesIsNot) {
+  const fs::path dir = FreshDir("stale");
+  const fs::path dead = dir.string() + ".tmp-" + std::to_string(DeadPid());
+  const fs::path live = dir.string() + ".tmp-" + std::to_string(getppid());
+  const fs::path other = dir.string() + ".tmp-notes";
+  for (const fs::path& p : {dead, live, other}) {
+    fs::remove_all(p);
+    fs::create_directories(p);
+    synth::WriteFileAtomically((p / "skeleton.json").string(), "{}");
+  }
+  {
+    StagingFolder staging(dir, false);
+    EXPECT_FALSE(fs::exists(dead));
+    EXPECT_TRUE(fs::exists(live / "skeleton.json"));
+    EXPECT_TRUE(fs::exists(other / "skeleton.json"));
+  }
+  fs::remove_all(live);
+  fs::remove_all(other);
 }
 
 TEST(StagingFolder, AnExistingFolderNeedsForceAndIsThenReplacedWhole) {
