@@ -14,5 +14,6 @@ humsynth_add_library(report INTERNAL
     src/line_plot.cc
     src/nice_ticks.cc
     src/xml_escape.cc
+  PRECOMPILE <string> <vector>
 )
 target_include_directories(humsynth_report PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")

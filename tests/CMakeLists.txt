@@ -103,7 +103,8 @@ humsynth_add_test(report_test
     report/line_plot_test.cc
     report/nice_ticks_test.cc
     report/xml_escape_test.cc
-  LIBS humsynth::report tinyxml2::tinyxml2 GTest::gtest)
+  LIBS humsynth::report tinyxml2::tinyxml2 GTest::gtest
+  PRECOMPILE <string> <vector>)
 target_include_directories(report_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Offscreen pictures (sim_render): real pixels from MuJoCo and Mesa; skipped, saying why, where no
