@@ -237,19 +237,6 @@ void EvaluateJointResidual(const PreparedJoint& p, const ResidualVector& data, c
   }
 }
 
-void EvaluateJointResidual(const JointParameters& parameters, const ResidualVector& data,
-                           const double* theta, ResidualVector* r, AngleJacobian* d_theta,
-                           StructureJacobian* d_structure) {
-  EvaluateJointResidual(PrepareJoint(parameters), data, theta, r, d_theta, d_structure);
-}
-
-bool SolveSampleAngles(const JointParameters& parameters, const ResidualVector& data, double* theta,
-                       ResidualVector* r_out, AngleJacobian* d_theta,
-                       StructureJacobian* d_structure, bool near) {
-  return SolveSampleAngles(PrepareJoint(parameters), data, theta, r_out, d_theta, d_structure,
-                           near);
-}
-
 bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& data, double* theta,
                        ResidualVector* r_out, AngleJacobian* d_theta,
                        StructureJacobian* d_structure, bool near) {

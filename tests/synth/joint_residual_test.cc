@@ -99,7 +99,7 @@ TEST(JointResidual, EqualsThePublicJointModel) {
     for (int trial = 0; trial < 20; ++trial) {
       Instance in = MakeInstance(type, sample);
       ResidualVector r;
-      EvaluateJointResidual(in.p, in.data, in.theta.data(), &r, nullptr, nullptr);
+      EvaluateJointResidual(PrepareJoint(in.p), in.data, in.theta.data(), &r, nullptr, nullptr);
       // Two routes through ~10 products of unit-size numbers: rounding, a few 1e-16.
       EXPECT_LE((r - PublicResidual(in)).norm(), 1e-13) << JointTypeName(type) << " " << trial;
     }
@@ -118,14 +118,17 @@ TEST(JointResidual, DerivativesMatchCentralDifferences) {
       ResidualVector r;
       AngleJacobian d_theta;
       StructureJacobian d_structure;
-      EvaluateJointResidual(in.p, in.data, in.theta.data(), &r, &d_theta, &d_structure);
+      EvaluateJointResidual(PrepareJoint(in.p), in.data, in.theta.data(), &r, &d_theta,
+                            &d_structure);
       auto difference = [&](double* value) {
         const double keep = *value;
         ResidualVector plus, minus;
         *value = keep + kStep;
-        EvaluateJointResidual(in.p, in.data, in.theta.data(), &plus, nullptr, nullptr);
+        EvaluateJointResidual(PrepareJoint(in.p), in.data, in.theta.data(), &plus, nullptr,
+                              nullptr);
         *value = keep - kStep;
-        EvaluateJointResidual(in.p, in.data, in.theta.data(), &minus, nullptr, nullptr);
+        EvaluateJointResidual(PrepareJoint(in.p), in.data, in.theta.data(), &minus, nullptr,
+                              nullptr);
         *value = keep;
         return ResidualVector((plus - minus) / (2 * kStep));
       };
@@ -158,15 +161,15 @@ TEST(JointResidual, SampleAnglesReachTheOptimumFromAFarStart) {
       const std::vector<double> truth = in.theta;
       in.data.setZero();
       ResidualVector exact;
-      EvaluateJointResidual(in.p, in.data, truth.data(), &exact, nullptr, nullptr);
+      EvaluateJointResidual(PrepareJoint(in.p), in.data, truth.data(), &exact, nullptr, nullptr);
       in.data = exact;
       in.data.tail<4>() /= in.p.dual_weight;
       for (int k = 0; k < 8; ++k) in.data[k] += sample.Uniform(-1e-3, 1e-3);
       for (double& t : in.theta) t += 0.3;  // a start 17° away on every hinge
-      ASSERT_TRUE(SolveSampleAngles(in.p, in.data, in.theta.data()));
+      ASSERT_TRUE(SolveSampleAngles(PrepareJoint(in.p), in.data, in.theta.data()));
       ResidualVector r;
       AngleJacobian j = AngleJacobian::Zero();  // (columns past dof stay zero)
-      EvaluateJointResidual(in.p, in.data, in.theta.data(), &r, &j, nullptr);
+      EvaluateJointResidual(PrepareJoint(in.p), in.data, in.theta.data(), &r, &j, nullptr);
       const int dof = DegreesOfFreedom(type);
       // Optimality: the gradient Jᵀr vanishes; the solve stops once the error left is below
       // ~1e-9 rad, which leaves a gradient of |J|²·1e-9 ≲ 1e-8.

@@ -69,23 +69,16 @@ PreparedJoint PrepareJoint(const JointParameters& parameters);
 void EvaluateJointResidual(const PreparedJoint& parameters, const ResidualVector& data,
                            const double* theta, ResidualVector* r, AngleJacobian* d_theta,
                            StructureJacobian* d_structure);
-/// The same, preparing `parameters` first (for one-off evaluations).
-void EvaluateJointResidual(const JointParameters& parameters, const ResidualVector& data,
-                           const double* theta, ResidualVector* r, AngleJacobian* d_theta,
-                           StructureJacobian* d_structure);
 
 /// The angles that minimise |r| with the structure held: Gauss–Newton from `theta` (updated in
 /// place), a prediction of the solution, so one or two steps suffice. Returns false when a step
 /// is not finite (theta is then left at the last finite value). When `r` is not null it gets the
 /// residual at the returned angles, with `d_theta` and `d_structure` (when not null) evaluated at
-/// the last step's start: a step that ends the solve is below 1e-6 rad (or leaves, by the
+/// the last step's start: a step that ends the solve is below 1e-5 rad (or leaves, by the
 /// observed rate, under 1e-10), so the residual is carried across it to first order (error
-/// ~1e-12) and the derivatives are ~1e-6 stale, which Levenberg–Marquardt does not notice. `near`:
+/// ~1e-10) and the derivatives are ~1e-5 stale, which Levenberg–Marquardt does not notice. `near`:
 /// `theta` is a first-order prediction, so the first step is likely the last.
 bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& data, double* theta,
-                       ResidualVector* r = nullptr, AngleJacobian* d_theta = nullptr,
-                       StructureJacobian* d_structure = nullptr, bool near = false);
-bool SolveSampleAngles(const JointParameters& parameters, const ResidualVector& data, double* theta,
                        ResidualVector* r = nullptr, AngleJacobian* d_theta = nullptr,
                        StructureJacobian* d_structure = nullptr, bool near = false);
 
