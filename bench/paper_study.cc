@@ -19,6 +19,7 @@
 #include <humsynth/synth/marker_set.h>
 #include <humsynth/synth/performer.h>
 #include <humsynth/synth/segment_fit.h>
+#include <humsynth/synth/skeleton_comparison.h>
 #include <humsynth/synth/skeleton_synthesis.h>
 
 #include <algorithm>
@@ -155,11 +156,6 @@ hs::SkeletonJoint TruthAtReference(const hs::Performer& p, const hs::SkeletonJoi
   return out;
 }
 
-// Sign-free angle between two axes, degrees.
-double AxisAngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * kDeg;
-}
-
 CaseResult Analyse(const std::string& name, bool real, const hs::SegmentFrames& frames,
                    const hs::Performer* performer) {
   const auto start = std::chrono::steady_clock::now();
@@ -205,7 +201,7 @@ CaseResult Analyse(const std::string& name, bool real, const hs::SegmentFrames& 
         if (j.type != JointType::kSpherical) {
           double worst = 0;
           for (std::size_t k = 0; k < j.axes.size() && k < t.axes.size(); ++k) {
-            worst = std::max(worst, AxisAngleDeg(j.axes[k], t.axes[k]));
+            worst = std::max(worst, kDeg * hs::AxisAngle(j.axes[k], t.axes[k]));
           }
           row.axis_error_deg = worst;
         }

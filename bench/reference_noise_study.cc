@@ -1,12 +1,13 @@
-// How far synthesis lands from a generated performer's true skeleton, in the world at the
-// reference configuration, with the child offset and reference fit (humsynth's default) and with
-// the paper's model X = J(θ), over several seeds: the numbers behind README's "The reference
-// frame's own noise". A plain program (accuracy, not speed).
+// How far synthesis lands from a generated performer's true skeleton (in the world at the
+// reference configuration, and in the segments the axes are fixed to), with the child offset and
+// reference fit (humsynth's default) and with the paper's model X = J(θ), over several seeds: the
+// numbers behind README's "The reference frame's own noise". A plain program (accuracy, not speed).
 //
 //   reference_noise_study [--seeds N] [--frames N] [--noise MM] [--motion NAME]
 
 #include <humsynth/synth/performer.h>
 #include <humsynth/synth/segment_fit.h>
+#include <humsynth/synth/skeleton_comparison.h>
 #include <humsynth/synth/skeleton_synthesis.h>
 
 #include <algorithm>
@@ -23,25 +24,21 @@ namespace hs = humsynth::synth;
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 struct Worst {
-  double s_centre_m = 0, t_axis_rad = 0, r_axis_rad = 0;
+  double s_centre_m = 0, t_axis_rad = 0, r_axis_rad = 0;  // world at the reference
+  double t_segment_rad = 0, r_segment_rad = 0;            // in the segment each axis is fixed to
 };
 
-double AxisAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), std::abs(a.dot(b)));
-}
-
-Worst Compare(const hs::Skeleton& found, const hs::Skeleton& truth) {
+Worst Compare(const hs::SynthesisResult& found, const hs::SegmentFrames& frames,
+              const hs::Performer& p) {
   Worst w;
-  for (const hs::SkeletonJoint& joint : found.joints) {
-    const hs::SkeletonJoint& t = *truth.find(joint.name);
-    if (t.type == hs::JointType::kSpherical) {
-      w.s_centre_m = std::max(w.s_centre_m, (joint.center - t.center).norm());
-      continue;
-    }
-    for (std::size_t k = 0; k < joint.axes.size(); ++k) {
-      double& worst = t.type == hs::JointType::kRevolute ? w.r_axis_rad : w.t_axis_rad;
-      worst = std::max(worst, AxisAngle(joint.axes[k], t.axes[k]));
-    }
+  for (const hs::JointDeviation& d :
+       hs::CompareToTruth(found.skeleton, frames, p.truth, p.true_segments)) {
+    if (d.type == hs::JointType::kSpherical) w.s_centre_m = std::max(w.s_centre_m, d.centre_m);
+    const bool r = d.type == hs::JointType::kRevolute;
+    double& world = r ? w.r_axis_rad : w.t_axis_rad;
+    double& segment = r ? w.r_segment_rad : w.t_segment_rad;
+    for (double a : d.axes_world_rad) world = std::max(world, a);
+    for (double a : d.axes_segment_rad) segment = std::max(segment, a);
   }
   return w;
 }
@@ -69,22 +66,26 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("%s, %d frames, %.1f mm noise; worst per skeleton, world at the reference\n",
-              std::string(hs::PerformerMotionName(options.motion)).c_str(), options.frames,
-              options.noise_mm);
-  std::printf("%-5s | %-30s | %s\n", "seed", "humsynth: S mm   T deg   R deg",
-              "paper's model: S mm   T deg   R deg");
+  std::printf(
+      "%s, %d frames, %.1f mm noise; worst per skeleton. S centres and \"world\" axes\n"
+      "in the world at the reference; \"segment\" axes in the segment each is fixed to\n",
+      std::string(hs::PerformerMotionName(options.motion)).c_str(), options.frames,
+      options.noise_mm);
+  std::printf("%-5s | %-44s | %s\n", "seed", "humsynth: S mm  T world  R world  T seg  R seg",
+              "paper's model: S mm  T world  R world  T seg  R seg");
   for (int seed = 1; seed <= seeds; ++seed) {
     options.seed = seed;
     const hs::Performer p = hs::GeneratePerformer(options);
     const hs::SegmentFrames frames = hs::FitSegmentFrames(p.markers, p.marker_set);
-    const Worst ours = Compare(hs::SynthesizeSkeleton(frames).skeleton, p.truth);
+    const Worst ours = Compare(hs::SynthesizeSkeleton(frames), frames, p);
     hs::SynthesisOptions paper;
     paper.joint.child_offset = false;
-    const Worst theirs = Compare(hs::SynthesizeSkeleton(frames, paper).skeleton, p.truth);
-    std::printf("%-5d | %15.2f %7.3f %7.3f | %20.2f %7.3f %7.3f\n", seed, 1e3 * ours.s_centre_m,
-                kDeg * ours.t_axis_rad, kDeg * ours.r_axis_rad, 1e3 * theirs.s_centre_m,
-                kDeg * theirs.t_axis_rad, kDeg * theirs.r_axis_rad);
+    const Worst theirs = Compare(hs::SynthesizeSkeleton(frames, paper), frames, p);
+    std::printf("%-5d | %14.2f %8.3f %8.3f %6.3f %6.3f | %19.2f %8.3f %8.3f %6.3f %6.3f\n", seed,
+                1e3 * ours.s_centre_m, kDeg * ours.t_axis_rad, kDeg * ours.r_axis_rad,
+                kDeg * ours.t_segment_rad, kDeg * ours.r_segment_rad, 1e3 * theirs.s_centre_m,
+                kDeg * theirs.t_axis_rad, kDeg * theirs.r_axis_rad, kDeg * theirs.t_segment_rad,
+                kDeg * theirs.r_segment_rad);
   }
   return 0;
 }

@@ -40,6 +40,7 @@ humsynth_add_library(synth
     src/segment_fit.cc
     src/segments_csv_reader.cc
     src/skeleton.cc
+    src/skeleton_comparison.cc
     src/skeleton_synthesis.cc
     src/trajectory.cc
     src/trajectory_reader.cc

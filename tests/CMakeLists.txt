@@ -23,6 +23,7 @@ humsynth_add_test(synth_test
     synth/segment_fit_test.cc
     synth/segments_csv_test.cc
     synth/shared_segment_frames_test.cc
+    synth/skeleton_comparison_test.cc
     synth/skeleton_synthesis_test.cc
     synth/skeleton_test.cc
     synth/topology_comparison_test.cc

@@ -152,12 +152,6 @@ inline ::testing::AssertionResult SameDisplacement(const synth::DualQuaterniond&
   return DqNear(actual, flip ? -expected : expected, tol);
 }
 
-// The angle between two lines through the origin (an axis and its negative are one axis); atan2
-// keeps small angles exact where acos of a dot product near 1 cannot resolve below sqrt(eps).
-inline double AxisAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), std::abs(a.dot(b)));
-}
-
 // Distance from point p to the line through c along g.
 inline double LineDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c,
                            const Eigen::Vector3d& g) {

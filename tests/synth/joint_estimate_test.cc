@@ -2,6 +2,7 @@
 #include <humsynth/synth/error_metric.h>
 #include <humsynth/synth/joint_estimate.h>
 #include <humsynth/synth/performer.h>
+#include <humsynth/synth/skeleton_comparison.h>
 
 #include <cmath>
 
@@ -10,7 +11,6 @@
 namespace humsynth::synth {
 namespace {
 
-using testing::AxisAngle;
 using testing::LineDistance;
 
 TEST(JointEstimate, ExactOnNoiseFreeMotion) {

@@ -3,6 +3,7 @@
 #include <humsynth/synth/joint_synthesis.h>
 #include <humsynth/synth/performer.h>
 #include <humsynth/synth/segment_fit.h>
+#include <humsynth/synth/skeleton_comparison.h>
 
 #include <cmath>
 
@@ -11,7 +12,6 @@
 namespace humsynth::synth {
 namespace {
 
-using testing::AxisAngle;
 using testing::LineDistance;
 
 constexpr double kDeg = M_PI / 180.0;
