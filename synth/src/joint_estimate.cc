@@ -255,28 +255,36 @@ void EstimateAngles(const Joint& joint, const Eigen::Quaterniond& r, double* ang
   }
 }
 
-JointEstimate EstimateJoint(const std::string& name, JointType type, const JointMotion& motion) {
+JointEstimate EstimateJoint(const std::string& name, JointType type, const JointMotion& motion,
+                            std::size_t structure_samples) {
   JointEstimate estimate;
   estimate.joint.name = name;
   estimate.joint.type = type;
   const Eigen::Vector3d prior = 0.5 * (motion.parent_origin + motion.child_origin);
+  std::vector<DualQuaterniond> spread;
+  if (structure_samples > 0 && motion.relative.size() > structure_samples) {
+    const std::size_t stride = (motion.relative.size() + structure_samples - 1) / structure_samples;
+    for (std::size_t i = 0; i < motion.relative.size(); i += stride) {
+      spread.push_back(motion.relative[i]);
+    }
+  }
+  const std::vector<DualQuaterniond>& relative = spread.empty() ? motion.relative : spread;
   switch (type) {
     case JointType::kSpherical:
-      estimate.joint.axes = ChooseSphericalTriad(motion.relative, &estimate.gimbal_margin_rad);
+      estimate.joint.axes = ChooseSphericalTriad(relative, &estimate.gimbal_margin_rad);
       break;
     case JointType::kUniversal: {
-      const auto axes = EstimateUniversalAxes(motion.relative);
+      const auto axes = EstimateUniversalAxes(relative);
       estimate.joint.axes = {axes[0], axes[1]};
       break;
     }
     case JointType::kRevolute:
-      estimate.joint.axes = {EstimateRevoluteAxis(motion.relative)};
+      estimate.joint.axes = {EstimateRevoluteAxis(relative)};
       break;
     case JointType::kRigid:
       break;
   }
-  estimate.joint.center =
-      type == JointType::kRigid ? prior : EstimateCentre(motion.relative, prior);
+  estimate.joint.center = type == JointType::kRigid ? prior : EstimateCentre(relative, prior);
   const int dof = estimate.joint.dof();
   estimate.angles.resize(motion.relative.size() * dof);
   if (dof == 0) return estimate;  // a rigid joint has no angles (and &angles[0] would be UB)
@@ -289,6 +297,15 @@ JointEstimate EstimateJoint(const std::string& name, JointType type, const Joint
       const double previous = estimate.angles[(i - 1) * dof + k];
       a += 2 * kPi * std::round((previous - a) / (2 * kPi));
     }
+  }
+  if (type == JointType::kSpherical && !spread.empty()) {
+    // The triad was chosen on the spread samples; how close to gimbal lock it comes is every
+    // sample's to say (90° less the largest middle angle).
+    double largest = 0.0;
+    for (std::size_t i = 1; i < estimate.angles.size(); i += 3) {
+      largest = std::max(largest, std::abs(estimate.angles[i]));
+    }
+    estimate.gimbal_margin_rad = kPi / 2 - largest;
   }
   return estimate;
 }

@@ -96,7 +96,11 @@ JointSolution FitJoint(const std::string& name, JointType type, const JointMotio
   const int repeats =
       std::max(1, std::min<int>(options.repeats, static_cast<int>(samples.size()) / 3));
   if (samples.size() == motion.relative.size() && repeats == 1) {
-    return SolveJoint(name, type, motion, EstimateJoint(name, type, motion), options.joint);
+    // The start's structure from 400 samples at most: SolveJoint's own subset fit refines it
+    // from there (and past 400 samples fits 200–400 first), so more would only cost time.
+    constexpr std::size_t kStartSamples = 400;
+    return SolveJoint(name, type, motion, EstimateJoint(name, type, motion, kStartSamples),
+                      options.joint);
   }
   std::vector<JointSolution> solutions;
   for (int r = 0; r < repeats; ++r) {

@@ -55,6 +55,42 @@ TEST(JointEstimate, ExactOnNoiseFreeMotion) {
   }
 }
 
+TEST(JointEstimate, AStructureFromFewerSamplesStillGivesEverySamplesAnglesAndItsGimbalMargin) {
+  PerformerOptions options;
+  options.motion = PerformerMotion::kRom;
+  options.frames = 600;
+  const Performer p = GeneratePerformer(options);
+  for (const SkeletonJoint& truth : p.truth.joints) {
+    if (truth.type == JointType::kRigid) continue;
+    const JointMotion motion = RelativeJointMotion(p.true_segments, truth.parent, truth.child);
+    const JointEstimate all = EstimateJoint(truth.name, truth.type, motion);
+    const JointEstimate few = EstimateJoint(truth.name, truth.type, motion, 50);
+    // Exact data: 50 samples determine the structure as exactly as 600 do (rounding, as above).
+    EXPECT_LE((few.joint.center - all.joint.center).norm(), 1e-9) << truth.name;
+    ASSERT_EQ(few.angles.size(), all.angles.size());  // every sample's angles, not 50
+    if (truth.type != JointType::kSpherical) {
+      for (std::size_t k = 0; k < all.joint.axes.size(); ++k) {
+        EXPECT_LE(AxisAngle(few.joint.axes[k], all.joint.axes[k]), 1e-9) << truth.name;
+      }
+      for (std::size_t i = 0; i < all.angles.size(); ++i) {
+        ASSERT_NEAR(few.angles[i], all.angles[i], 1e-8) << truth.name << " entry " << i;
+      }
+      continue;
+    }
+    // An S triad is a free choice, taken from the samples' principal axes, so 50 samples may
+    // choose another; its decomposition is still exact, and its margin is every sample's (90°
+    // less the largest middle angle of all 600), not the 50's.
+    double largest = 0.0;
+    for (std::size_t i = 0; i < motion.relative.size(); ++i) {
+      largest = std::max(largest, std::abs(few.angles[3 * i + 1]));
+      const DualQuaterniond model = few.joint.displacement(&few.angles[3 * i]);
+      ASSERT_LE(RotationError(model, motion.relative[i]), 1e-9) << truth.name << " sample " << i;
+    }
+    EXPECT_NEAR(few.gimbal_margin_rad, M_PI / 2 - largest, 1e-12) << truth.name;
+    EXPECT_GT(few.gimbal_margin_rad, 0.1) << truth.name;
+  }
+}
+
 TEST(JointEstimate, AnglesAreContinuous) {
   PerformerOptions options;
   options.motion = PerformerMotion::kDance;

@@ -77,7 +77,7 @@ TEST(SynthesizeSkeleton, NoisyRangeOfMotionMeetsTheIssuesBounds) {
   // carries that one frame's own noise, which no number of frames averages down: ~1 mm /
   // (4 cm·√4) ≈ 0.7° about a limb's long axis for a 4-marker cluster, measured 0.2–1.17° over
   // seeds 1–8 (README, "The reference frame's own noise"), so there it gets 1.5° (~2σ). In the
-  // segment frames seeds 1–8 measure (bench/reference_noise_study) T 0.10–0.25°, R 0.08–0.26°.
+  // segment frames seeds 1–8 measure (bench/reference_noise_study) T 0.10–0.27°, R 0.08–0.26°.
   PerformerOptions options;
   options.motion = PerformerMotion::kRom;
   options.frames = 1200;

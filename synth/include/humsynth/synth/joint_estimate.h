@@ -70,6 +70,10 @@ struct JointEstimate {
   std::vector<double> angles;
   double gimbal_margin_rad = 0.0;  ///< S joints only
 };
-JointEstimate EstimateJoint(const std::string& name, JointType type, const JointMotion& motion);
+/// `structure_samples` > 0 finds the structure (centre, axes) from at most that many samples,
+/// evenly spread: a start that LM refines needs no more, and on long clips it is most of the
+/// estimate's cost. 0 uses every sample (up to 4,000), as the closed form on its own does.
+JointEstimate EstimateJoint(const std::string& name, JointType type, const JointMotion& motion,
+                            std::size_t structure_samples = 0);
 
 }  // namespace humsynth::synth
