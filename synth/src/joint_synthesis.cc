@@ -207,6 +207,17 @@ constexpr double kRankTolerance = 1e-10;
 // a few of all samples' even for 3 unknowns a sample, small enough to cost a fraction of a pass.
 constexpr std::size_t kSubsetSamples = 200;
 
+// After the step that ends a fit, if it moved no structure parameter by more than
+// kPredictedStep (m or rad), the samples' angles are taken from their first-order prediction
+// where it moves them by at most kPredictedMove (rad), and solved where it moves them more.
+// What the prediction leaves is ~1 % of the move (the Gauss–Newton response leaves out r·∂²r)
+// plus a term second order in the step, which a hinge's angle carries alone when its axis
+// tilts (the first-order change is zero there): measured at most 4e-6 rad on a 3,000-frame
+// dance with artefact, against ~1e-2 rad of noise in one frame's angles; past 5e-4 it reached
+// 8e-4 rad, so larger steps solve every sample.
+constexpr double kPredictedMove = 1e-4;
+constexpr double kPredictedStep = 5e-4;
+
 std::unique_ptr<ceres::LossFunction> MakeLoss(const JointSynthesisOptions& options) {
   if (options.loss == "huber") return std::make_unique<ceres::HuberLoss>(options.loss_scale);
   if (options.loss == "cauchy") return std::make_unique<ceres::CauchyLoss>(options.loss_scale);
@@ -398,15 +409,6 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
     ambient_padded.leftCols(ambient) = j_ambient;
     a.leftCols(dof) = j_a;
     const Padded j_s = ambient_padded.lazyProduct(tangent);
-    // A robust loss weighs each sample by ρ'(s) (the Gauss–Newton approximation Ceres uses).
-    double weight = scale;
-    const double squares = r.squaredNorm();
-    if (loss) {
-      double rho[3];
-      loss->Evaluate(squares, rho);
-      weight = scale * rho[1];
-    }
-    weighted_squares += weight * squares;
     // Q = I − Jₐ(JₐᵀJₐ)⁻¹Jₐᵀ projects out what this sample's own angles absorb: JₛᵀQJₛ is its
     // Schur complement term JₛᵀJₛ − JₛᵀJₐ(JₐᵀJₐ)⁻¹JₐᵀJₛ. (JₐᵀJₐ is never singular: the
     // hinges' derivatives are independent whatever the motion; its padding is the identity.)
@@ -416,6 +418,20 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
     auto project = [&](const Padded& m) -> Padded {
       return m - a.lazyProduct(normal_inverse.lazyProduct(a.transpose().lazyProduct(m)));
     };
+    // The residual at the sample's optimal angles, to first order: Q·r. The angles may be a
+    // first-order prediction (kPredictedMove), ~1e-6 rad off; an S joint's angles absorb nearly
+    // all rotation, so its real part's |r|², which the rotation noise is estimated from, is
+    // small enough (~1e-10 a sample) that such an error would move that estimate by ~1 %.
+    r -= a * (normal_inverse * (a.transpose() * r));
+    // A robust loss weighs each sample by ρ'(s) (the Gauss–Newton approximation Ceres uses).
+    double weight = scale;
+    const double squares = r.squaredNorm();
+    if (loss) {
+      double rho[3];
+      loss->Evaluate(squares, rho);
+      weight = scale * rho[1];
+    }
+    weighted_squares += weight * squares;
     const Padded q_js = project(j_s);
     h_sum.noalias() += weight * j_s.transpose().lazyProduct(q_js);
     const Eigen::Matrix<double, 8, 12> qg =
@@ -730,13 +746,17 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     ceres::Solver::Summary summary;
     int iterations = 0;
     double rate = std::numeric_limits<double>::quiet_NaN();
+    // The subset fit's problem and cost outlive it: the step that ends the fit of all samples
+    // is checked on the subset (below).
+    internal::ProjectedSamples subset;
+    std::unique_ptr<ceres::Problem> first;
+    const internal::ProjectedSamplesCost* subset_cost = nullptr;
     if (compressed && projection.data.size() >= 2 * kSubsetSamples) {
       // Most of the way on every k-th sample (200 to 400 of them): the subset's optimum is a
       // few of the structure's σ from the optimum of all, close enough that one Gauss–Newton
       // step over all samples, at the rate of convergence the subset's own steps measure, lands
-      // within 0.1σ (ConvergenceCallback). So every sample is solved once with derivatives and
-      // once without (the final angles), instead of three or four times with.
-      internal::ProjectedSamples subset;
+      // within 0.1σ (ConvergenceCallback). So every sample is solved once, with derivatives,
+      // instead of three or four times.
       subset.fixed = projection.fixed;
       subset.angles = projection.angles;
       const std::size_t stride = projection.data.size() / kSubsetSamples;
@@ -744,15 +764,16 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
         subset.data.push_back(projection.data[i]);
         subset.angle_offset.push_back(projection.angle_offset[i]);
       }
-      ceres::Problem first(problem_options);
+      first = std::make_unique<ceres::Problem>(problem_options);
       auto* cost = new internal::ProjectedSamplesCost(&subset, 0, subset.data.size(), true);
-      first.AddResidualBlock(cost, nullptr, projected_blocks);
-      constrain(first);
+      subset_cost = cost;
+      first->AddResidualBlock(cost, nullptr, projected_blocks);
+      constrain(*first);
       ceres::Solver::Options on_subset = solver;
       ConvergenceCallback subset_converged(8 * subset.data.size(), redundancy(subset.data.size()),
-                                           newton_step(first, *cost));
+                                           newton_step(*first, *cost));
       on_subset.callbacks = {&subset_converged};
-      ceres::Solve(on_subset, &first, &summary);
+      ceres::Solve(on_subset, first.get(), &summary);
       iterations += static_cast<int>(summary.iterations.size()) - 1;
       rate = subset_converged.rate();
     }
@@ -789,23 +810,59 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
         for (std::size_t b = 0; b < projected_blocks.size(); ++b) {
           before.insert(before.end(), projected_blocks[b], projected_blocks[b] + block_sizes[b]);
         }
+        // The subset's Gauss–Newton information where the step starts, if it is there.
+        Eigen::MatrixXd subset_root;
+        Eigen::VectorXd subset_residual;
+        const bool subset_known =
+            subset_cost &&
+            subset_cost->LastInformationAt(projected_blocks.data(), &subset_root, &subset_residual);
         const double promised = GaussNewtonStep(problem, projected_blocks, block_sizes,
                                                 *projected_costs.front(), /*take=*/true);
-        solved = promised >= 0 && solve_angles(&squares);
-        // The angles' pass is the check Ceres would have made: the step must bring at least
-        // half the decrease Gauss–Newton promised. If not (the rate misjudged), LM goes on from
-        // the better point, taking no unchecked step.
-        if (solved && 2 * summary.final_cost - squares >= 0.5 * promised) {
+        // The check Ceres would have made: the step must bring at least half the decrease
+        // Gauss–Newton promised, that is, the quadratic model may be off by at most half of
+        // it. If not (the rate misjudged), LM goes on from the better point, taking no
+        // unchecked step.
+        bool accepted = false;
+        // How far the step moved the structure, parameter by parameter (m or rad).
+        Eigen::VectorXd change(static_cast<Eigen::Index>(before.size()));
+        for (std::size_t b = 0, k = 0; b < projected_blocks.size(); ++b) {
+          for (int c = 0; c < block_sizes[b]; ++c, ++k) {
+            change[k] = projected_blocks[b][c] - before[k];
+          }
+        }
+        const bool predict =
+            subset_known && promised >= 0 && change.lpNorm<Eigen::Infinity>() <= kPredictedStep;
+        if (predict) {
+          // Checked on the subset, a fifth of a pass: every sample's angles move to their
+          // first-order prediction, the subset's are solved afresh, and their |r|² must be what
+          // the subset's own model at the start predicts, to within the subset's share of that
+          // half.
+          const double predicted = (subset_residual + subset_root * change).squaredNorm();
+          double actual = 0.0;
+          subset_cost->Forget();
+          solved = projected_costs.front()->PredictAnglesAt(projected_blocks.data(),
+                                                            kPredictedMove) >= 0 &&
+                   subset_cost->SolveAnglesAt(projected_blocks.data(), &actual);
+          const double share = static_cast<double>(subset.data.size()) / samples.size();
+          accepted = solved && std::abs(actual - predicted) <= 0.5 * promised * share;
+          squares = 2 * summary.final_cost - promised;
+        } else {
+          // A larger step, or no subset: the final angles' pass over all samples is the check.
+          solved = promised >= 0 && solve_angles(&squares);
+          accepted = solved && 2 * summary.final_cost - squares >= 0.5 * promised;
+        }
+        if (accepted) {
           ++out.report.iterations;
           out.report.message += "; ended by one Gauss–Newton step within 0.1σ of the optimum";
           if (solver.minimizer_progress_to_stdout) {
             std::printf("%s\n", out.report.message.c_str());
           }
         } else {
-          if (!solved || squares > 2 * summary.final_cost) {
-            for (std::size_t b = 0, first = 0; b < projected_blocks.size();
-                 first += block_sizes[b], ++b) {
-              std::copy(before.begin() + first, before.begin() + first + block_sizes[b],
+          // Back to where the step started unless the step is known to have lowered the cost
+          // (the subset's check cannot say: the step is meant to raise the subset's own).
+          if (predict || !solved || squares > 2 * summary.final_cost) {
+            for (std::size_t b = 0, k = 0; b < projected_blocks.size(); k += block_sizes[b], ++b) {
+              std::copy(before.begin() + k, before.begin() + k + block_sizes[b],
                         projected_blocks[b]);
             }
           }

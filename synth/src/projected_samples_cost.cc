@@ -183,9 +183,9 @@ bool ProjectedSamplesCost::EvaluateSamples(const std::vector<double>& now, doubl
   }
   const PreparedJoint prepared = PrepareJoint(p);
   const bool angles_only = !residuals;
-  const SamplePass pass{&prepared,   samples_,    begin_,    end_,    &columns,
-                        predict,     change.data(), sensitivity_.data(), compressed_,
-                        angles_only, residuals,   jacobian};
+  const SamplePass pass{&prepared,   samples_,    begin_,        end_,
+                        &columns,    predict,     change.data(), sensitivity_.data(),
+                        compressed_, angles_only, residuals,     jacobian};
   Eigen::MatrixXd normal;
   Eigen::VectorXd gradient;
   double squares = 0.0;
@@ -298,6 +298,51 @@ bool ProjectedSamplesCost::SolveAnglesAt(double const* const* parameters, double
   }
   if (squares) *squares = sum;
   return true;
+}
+
+int ProjectedSamplesCost::PredictAnglesAt(double const* const* parameters,
+                                          double solve_past) const {
+  const std::vector<int> sizes = StructureBlockSizes(samples_->fixed.type);
+  const std::vector<double> now = Flatten(parameters, sizes);
+  const int dof = DegreesOfFreedom(samples_->fixed.type);
+  const int pad = used_ + used_ % 2;
+  const std::size_t count = end_ - begin_;
+  if (last_.size() != now.size() || sensitivity_.size() != count * dof * pad) return -1;
+  JointParameters p = samples_->fixed;
+  BindParameters(parameters, &p);
+  const PreparedJoint prepared = PrepareJoint(p);
+  int solved = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    // (RunSamples' layout: per sample Dof × Pad, column-major; row-major for one angle, which
+    // is the same order.)
+    const double* response = sensitivity_.data() + i * dof * pad;
+    double* theta = samples_->angles + samples_->angle_offset[begin_ + i];
+    double move[3] = {0, 0, 0};
+    for (int c = 0; c < used_; ++c) {
+      const double change = now[c] - last_[c];
+      for (int k = 0; k < dof; ++k) move[k] += response[c * dof + k] * change;
+    }
+    double largest = 0.0;
+    for (int k = 0; k < dof; ++k) {
+      theta[k] += move[k];
+      largest = std::max(largest, std::abs(move[k]));
+    }
+    if (largest <= solve_past) continue;
+    if (!SolveSampleAngles(prepared, samples_->data[begin_ + i], theta, nullptr, nullptr, nullptr,
+                           /*near=*/true)) {
+      return -1;
+    }
+    ++solved;
+  }
+  Forget();
+  return solved;
+}
+
+void ProjectedSamplesCost::Forget() const {
+  last_.clear();
+  last_residuals_.clear();
+  sensitivity_.clear();
+  kept_.clear();
 }
 
 bool ProjectedSamplesCost::LastInformationAt(double const* const* parameters, Eigen::MatrixXd* root,

@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 #include <humsynth/synth/joint_models.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "internal/projected_samples_cost.h"
 #include "support/test_support.h"
 
 namespace humsynth::synth::internal {
@@ -177,6 +179,110 @@ TEST(JointResidual, SampleAnglesReachTheOptimumFromAFarStart) {
       // And it is the optimum near the truth: 1e-3 of noise moves the angles by ~1e-3.
       for (int k = 0; k < dof; ++k) EXPECT_NEAR(in.theta[k], truth[k], 1e-2);
     }
+  }
+}
+
+// The solved angles at a structure moved by h from where the cost last evaluated, the angles'
+// first-order prediction there (ProjectedSamplesCost::PredictAnglesAt), and how far the solve
+// moved them; on samples of a joint of `type` whose data carry `noise` per coefficient.
+struct Prediction {
+  double error = 0.0;  // max |predicted − solved|
+  double moved = 0.0;  // max |solved − solved at the start|
+};
+Prediction PredictAfterMove(JointType type, double noise, double h) {
+  testing::Sampler sample;
+  Instance in = MakeInstance(type, sample);
+  const std::vector<int> used = OffsetParameters(type);
+  for (int k = 0; k < 6; ++k) {
+    if (std::find(used.begin(), used.end(), k) == used.end()) in.p.offset[k] = 0.0;
+  }
+  ProjectedSamples samples;
+  samples.fixed = in.p;
+  std::vector<double> angles;
+  const int dof = DegreesOfFreedom(type);
+  constexpr int kSamples = 20;
+  for (int i = 0; i < kSamples; ++i) {
+    std::vector<double> theta;
+    for (int k = 0; k < dof; ++k) theta.push_back(sample.Uniform(-1.2, 1.2));
+    ResidualVector exact;
+    EvaluateJointResidual(PrepareJoint(in.p), ResidualVector::Zero(), theta.data(), &exact, nullptr,
+                          nullptr);
+    exact.tail<4>() /= in.p.dual_weight;
+    for (int k = 0; k < 8; ++k) exact[k] += sample.Uniform(-noise, noise);
+    samples.data.push_back(exact);
+    samples.angle_offset.push_back(angles.size());
+    angles.insert(angles.end(), theta.begin(), theta.end());
+  }
+  samples.angles = angles.data();
+  const ProjectedSamplesCost cost(&samples, 0, kSamples, /*compressed=*/true);
+  // The structure blocks (StructureBlockSizes order) at the instance, then moved by h along a
+  // fixed direction, unit vectors kept unit (the solver's manifolds do the same).
+  std::vector<double> start_x = in.structure;
+  if (type == JointType::kUniversal) start_x.insert(start_x.end(), in.rotation, in.rotation + 4);
+  for (int k : used) start_x.push_back(in.p.offset[k]);
+  std::vector<double> x = start_x;
+  const std::vector<int> sizes = StructureBlockSizes(type);
+  std::vector<const double*> blocks;
+  for (std::size_t b = 0, first = 0; b < sizes.size(); first += sizes[b], ++b) {
+    blocks.push_back(x.data() + first);
+  }
+  auto move = [&](double by) {
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      x[k] = start_x[k] + by * (k % 2 ? -1.0 : 1.0) * (k % 3 + 1) / 3.0;
+    }
+    if (type == JointType::kUniversal) Eigen::Map<Eigen::Vector4d>(x.data() + 3).normalize();
+    if (type == JointType::kRevolute) Eigen::Map<Eigen::Vector3d>(x.data() + 3).normalize();
+  };
+  move(0.0);
+  std::vector<double> residuals(cost.num_residuals());
+  EXPECT_TRUE(cost.Evaluate(blocks.data(), residuals.data(), nullptr));  // solves the angles
+  const std::vector<double> start = angles;
+  move(h);
+  EXPECT_EQ(cost.PredictAnglesAt(blocks.data(), INFINITY), 0);  // predict only
+  const std::vector<double> predicted = angles;
+  EXPECT_TRUE(cost.SolveAnglesAt(blocks.data()));  // from the prediction: PredictAnglesAt forgot
+  Prediction out;
+  for (std::size_t i = 0; i < angles.size(); ++i) {
+    out.error = std::max(out.error, std::abs(predicted[i] - angles[i]));
+    out.moved = std::max(out.moved, std::abs(angles[i] - start[i]));
+  }
+  return out;
+}
+
+TEST(ProjectedSamplesCost, PredictedAnglesAreTheSolvedOnesToSecondOrderOnExactData) {
+  // SolveJoint ends a long fit by one Gauss–Newton step and moves every sample's angles to
+  // their first-order prediction instead of solving them again. On exact data the Gauss–Newton
+  // response −(JθᵀJθ)⁻¹JθᵀJₛ is the true derivative, so what is left is second order in h:
+  // ~1e-6 for a move of 1e-3, and doubling h must quadruple it (3–5×, the h³ term aside).
+  for (JointType type : kTypes) {
+    SCOPED_TRACE(JointTypeName(type));
+    const Prediction once = PredictAfterMove(type, 0.0, 1e-3),
+                     twice = PredictAfterMove(type, 0.0, 2e-3);
+    std::printf("exact %s: moved %g error %g ratio %g\n", JointTypeName(type).data(), once.moved,
+                once.error, twice.error / once.error);
+    EXPECT_GT(once.moved, 1e-4);
+    EXPECT_LT(once.error, 1e-2 * once.moved);
+    EXPECT_GT(twice.error / once.error, 3.0);
+    EXPECT_LT(twice.error / once.error, 5.0);
+  }
+}
+
+TEST(ProjectedSamplesCost, PredictedAnglesAreOffByTheResidualsShareOnNoisyData) {
+  // With a residual r the response leaves out the terms r·∂²r, of relative size |r| (≈2e-3 at
+  // 1e-3 per coefficient) times the model's curvature (a few): the prediction is then off by
+  // ~1 % of the move, whatever its size (measured 1.3 %), so a step of a few σ (angles moving
+  // ~1e-4 rad) leaves ~1e-6 rad, far below the noise. Bound 5 %; and first order it is: ten
+  // times the move, ten times the error (not a hundred).
+  for (JointType type : kTypes) {
+    SCOPED_TRACE(JointTypeName(type));
+    const Prediction small = PredictAfterMove(type, 1e-3, 1e-4),
+                     large = PredictAfterMove(type, 1e-3, 1e-3);
+    std::printf("noisy %s: %g %g ratio %g\n", JointTypeName(type).data(), small.error / small.moved,
+                large.error / large.moved, large.error / small.error);
+    EXPECT_LT(small.error, 5e-2 * small.moved);
+    EXPECT_LT(large.error, 5e-2 * large.moved);
+    EXPECT_GT(large.error / small.error, 7.0);
+    EXPECT_LT(large.error / small.error, 14.0);
   }
 }
 

@@ -58,6 +58,20 @@ class ProjectedSamplesCost final : public ceres::CostFunction {
   /// derivatives of the structure: a third of an evaluation. False if a sample's solve fails.
   bool SolveAnglesAt(double const* const* parameters, double* squares = nullptr) const;
 
+  /// Moves every sample's angles to their first-order prediction at `parameters` from the last
+  /// evaluation; those the prediction moves by more than `solve_past` radians are then solved
+  /// (angles only, from the prediction). What the prediction leaves is second order in the move
+  /// plus ~1 % of it (the Gauss–Newton response leaves out r·∂²r): ~1e-6 rad past a move of
+  /// 1e-4. Gives how many samples were solved; −1 if there was no evaluation to predict from
+  /// (the angles untouched) or a sample's solve failed.
+  /// (A hinge's angle has no first-order response to its axis tilting, so for a large step
+  /// the second-order term is not bounded by the move: the caller keeps steps small.)
+  int PredictAnglesAt(double const* const* parameters, double solve_past) const;
+
+  /// Forgets the last evaluation, so that the next one starts every sample's angles where they
+  /// are (another cost over the same samples has moved them).
+  void Forget() const;
+
   /// The compressed Gauss–Newton information of the last evaluation, R (parameters + 1 rows
   /// × parameters, RᵀR = JᵀJ) and r̃ (Rᵀr̃ = Jᵀr, |r̃|² = |r|²), if it was at `parameters`;
   /// false if not, or if this cost is not compressed.
