@@ -77,20 +77,19 @@ std::vector<std::vector<double>> ReferenceAngles(const std::vector<ReferenceLink
   Eigen::VectorXd x = Eigen::VectorXd::Zero(unknowns);
   if (unknowns > 0 && markers > 0) {
     // Gauss–Newton from θ* = 0 (the reference frame's own estimate): the corrections are that
-    // frame's noise, a degree or two, so a few steps converge. Central differences with a step of
-    // 1e-6 rad are exact to ~1e-12 relative here (the model is smooth, curvature ~1). A damping of
-    // 1e-12 m² per rad² keeps hinges no marker constrains (BVH, hidden markers) at zero.
-    constexpr double kStep = 1e-6;
+    // frame's noise, a degree or two, so a few steps converge. Forward differences with a step
+    // of 1e-7 rad are exact to ~1e-7 relative here (the model is smooth, curvature ~1; rounding
+    // adds 1e-16 / 1e-7): that moves the fixed point, where Jᵀr = 0, by ~1e-7·|r|/|J| ≈ 1e-9
+    // rad, and costs half the evaluations of central ones. A damping of 1e-12 m² per rad² keeps
+    // hinges no marker constrains (BVH, hidden markers) at zero.
+    constexpr double kStep = 1e-7;
     for (int iteration = 0; iteration < 8; ++iteration) {
       const Eigen::VectorXd r = MarkerResiduals(links, ChildOffsets(links, first, x), markers);
       Eigen::MatrixXd jac(r.size(), unknowns);
       for (int u = 0; u < unknowns; ++u) {
-        Eigen::VectorXd plus = x, minus = x;
+        Eigen::VectorXd plus = x;
         plus[u] += kStep;
-        minus[u] -= kStep;
-        jac.col(u) = (MarkerResiduals(links, ChildOffsets(links, first, plus), markers) -
-                      MarkerResiduals(links, ChildOffsets(links, first, minus), markers)) /
-                     (2 * kStep);
+        jac.col(u) = (MarkerResiduals(links, ChildOffsets(links, first, plus), markers) - r) / kStep;
       }
       Eigen::MatrixXd normal = jac.transpose() * jac;
       normal.diagonal().array() += 1e-12;
