@@ -1,10 +1,8 @@
 // humsynth: the command-line program, a thin layer over the synth, mjcf_export and sim libraries.
 
+#include <humsynth/synth/heap.h>
 #include <humsynth/synth/input_error.h>
 #include <unistd.h>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
 #include <CLI/CLI.hpp>
 #include <exception>
@@ -66,13 +64,7 @@ std::set<std::string> OptionNames(const CLI::App& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
-#if defined(__GLIBC__)
-  // A synthesis allocates and frees per-frame arrays joint after joint. glibc serves each array
-  // over 128 KiB by a fresh mmap and unmaps it on free, so every joint page-faults its memory in
-  // again (10 % of a 1,500-frame `synth`); keeping freed memory in the heap reuses it.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
-#endif
+  humsynth::synth::KeepFreedArraysInTheHeap();
   CLI::App app{"humsynth: turn motion capture of a person into a humanoid MuJoCo can run"};
   app.set_version_flag("--version", std::string("humsynth ") + HUMSYNTH_VERSION);
   app.require_subcommand(0, 1);

@@ -14,6 +14,7 @@
 #include <ceres/line_manifold.h>
 #include <ceres/rotation.h>
 #include <humsynth/synth/body_model.h>
+#include <humsynth/synth/heap.h>
 #include <humsynth/synth/joint_estimate.h>
 #include <humsynth/synth/joint_synthesis.h>
 #include <humsynth/synth/performer.h>
@@ -25,9 +26,6 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 #include <map>
 #include <memory>
 #include <string>
@@ -604,13 +602,7 @@ class SynthesisReporter : public humsynth::bench::RatioReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
-#if defined(__GLIBC__)
-  // As the humsynth program does (app/main.cc): freed arrays stay in the heap instead of being
-  // unmapped and page-faulted in again on the next pass, which would time the kernel's page
-  // zeroing rather than the synthesis (it slows the closed form by 2×, the fit by 1.2×).
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
-#endif
+  humsynth::synth::KeepFreedArraysInTheHeap();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   SynthesisReporter reporter;

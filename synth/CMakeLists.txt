@@ -24,6 +24,7 @@ humsynth_add_library(synth
     "${CMAKE_CURRENT_BINARY_DIR}/embedded_marker_sets.cc"
     src/error_metric.cc
     src/example_chains.cc
+    src/heap.cc
     src/joint_estimate.cc
     src/joint_ik.cc
     src/joint_models.cc

@@ -13,6 +13,7 @@ humsynth_add_test(synth_test
     synth/c3d_test.cc
     synth/dual_quaternion_test.cc
     synth/error_metric_test.cc
+    synth/heap_test.cc
     synth/joint_estimate_test.cc
     synth/joint_models_test.cc
     synth/joint_observability_test.cc
