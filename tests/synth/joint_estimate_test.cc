@@ -13,11 +13,19 @@ namespace {
 
 using testing::LineDistance;
 
+// 600 frames of a noise-free rom, generated once for the tests that share it.
+const Performer& NoiseFreeRom() {
+  static const Performer performer = [] {
+    PerformerOptions options;
+    options.motion = PerformerMotion::kRom;
+    options.frames = 600;
+    return GeneratePerformer(options);
+  }();
+  return performer;
+}
+
 TEST(JointEstimate, ExactOnNoiseFreeMotion) {
-  PerformerOptions options;
-  options.motion = PerformerMotion::kRom;
-  options.frames = 600;
-  const Performer p = GeneratePerformer(options);
+  const Performer& p = NoiseFreeRom();
   for (const SkeletonJoint& truth : p.truth.joints) {
     if (truth.type == JointType::kRigid) continue;
     const JointMotion motion = RelativeJointMotion(p.true_segments, truth.parent, truth.child);
@@ -56,10 +64,7 @@ TEST(JointEstimate, ExactOnNoiseFreeMotion) {
 }
 
 TEST(JointEstimate, AStructureFromFewerSamplesStillGivesEverySamplesAnglesAndItsGimbalMargin) {
-  PerformerOptions options;
-  options.motion = PerformerMotion::kRom;
-  options.frames = 600;
-  const Performer p = GeneratePerformer(options);
+  const Performer& p = NoiseFreeRom();
   for (const SkeletonJoint& truth : p.truth.joints) {
     if (truth.type == JointType::kRigid) continue;
     const JointMotion motion = RelativeJointMotion(p.true_segments, truth.parent, truth.child);
