@@ -833,7 +833,7 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
         const bool predict =
             subset_known && promised >= 0 && change.lpNorm<Eigen::Infinity>() <= kPredictedStep;
         if (predict) {
-          // Checked on the subset, a fifth of a pass: every sample's angles move to their
+          // Checked on the subset (200–400 samples, not all): every sample's angles move to their
           // first-order prediction, the subset's are solved afresh, and their |r|² must be what
           // the subset's own model at the start predicts, to within the subset's share of that
           // half.

@@ -48,7 +48,9 @@ struct JointSynthesisOptions {
 struct JointSolveReport {
   bool converged = false;
   int iterations = 0;
-  double initial_cost = 0.0;
+  double initial_cost = 0.0;  ///< ½Σ|r|² where the fit of all samples started (past a subset's fit)
+  /// ½Σ|r|² at the solution; after a last Gauss–Newton step with predicted angles, the cost its
+  /// model predicts (checked on a subset to within half the decrease it promised).
   double final_cost = 0.0;
   double seconds = 0.0;
   std::string message;
