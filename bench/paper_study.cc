@@ -191,9 +191,7 @@ CaseResult Analyse(const std::string& name, bool real, const hs::SegmentFrames& 
         const hs::SkeletonJoint t = TruthAtReference(*performer, *t0, frames.reference_frame);
         if (j.type == JointType::kRevolute) {
           // Where along the hinge the centre lies is undetermined: distance to the axis line.
-          const Eigen::Vector3d g = j.axes[0].normalized();
-          const Eigen::Vector3d d = t.center - j.center;
-          row.centre_error_mm = 1e3 * (d - g.dot(d) * g).norm();
+          row.centre_error_mm = 1e3 * hs::LineDistance(t.center, j.center, j.axes[0]);
         } else {
           row.centre_error_mm = 1e3 * (t.center - j.center).norm();
         }

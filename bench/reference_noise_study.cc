@@ -23,24 +23,9 @@ namespace hs = humsynth::synth;
 
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
-struct Worst {
-  double s_centre_m = 0, t_axis_rad = 0, r_axis_rad = 0;  // world at the reference
-  double t_segment_rad = 0, r_segment_rad = 0;            // in the segment each axis is fixed to
-};
-
-Worst Compare(const hs::SynthesisResult& found, const hs::SegmentFrames& frames,
-              const hs::Performer& p) {
-  Worst w;
-  for (const hs::JointDeviation& d :
-       hs::CompareToTruth(found.skeleton, frames, p.truth, p.true_segments)) {
-    if (d.type == hs::JointType::kSpherical) w.s_centre_m = std::max(w.s_centre_m, d.centre_m);
-    const bool r = d.type == hs::JointType::kRevolute;
-    double& world = r ? w.r_axis_rad : w.t_axis_rad;
-    double& segment = r ? w.r_segment_rad : w.t_segment_rad;
-    for (double a : d.axes_world_rad) world = std::max(world, a);
-    for (double a : d.axes_segment_rad) segment = std::max(segment, a);
-  }
-  return w;
+hs::WorstDeviations Compare(const hs::SynthesisResult& found, const hs::SegmentFrames& frames,
+                            const hs::Performer& p) {
+  return hs::Worst(hs::CompareToTruth(found.skeleton, frames, p.truth, p.true_segments));
 }
 
 }  // namespace
@@ -77,14 +62,14 @@ int main(int argc, char** argv) {
     options.seed = seed;
     const hs::Performer p = hs::GeneratePerformer(options);
     const hs::SegmentFrames frames = hs::FitSegmentFrames(p.markers, p.marker_set);
-    const Worst ours = Compare(hs::SynthesizeSkeleton(frames), frames, p);
+    const hs::WorstDeviations ours = Compare(hs::SynthesizeSkeleton(frames), frames, p);
     hs::SynthesisOptions paper;
     paper.joint.child_offset = false;
-    const Worst theirs = Compare(hs::SynthesizeSkeleton(frames, paper), frames, p);
+    const hs::WorstDeviations theirs = Compare(hs::SynthesizeSkeleton(frames, paper), frames, p);
     std::printf("%-5d | %14.2f %8.3f %8.3f %6.3f %6.3f | %19.2f %8.3f %8.3f %6.3f %6.3f\n", seed,
-                1e3 * ours.s_centre_m, kDeg * ours.t_axis_rad, kDeg * ours.r_axis_rad,
+                1e3 * ours.s_centre_m, kDeg * ours.t_world_rad, kDeg * ours.r_world_rad,
                 kDeg * ours.t_segment_rad, kDeg * ours.r_segment_rad, 1e3 * theirs.s_centre_m,
-                kDeg * theirs.t_axis_rad, kDeg * theirs.r_axis_rad, kDeg * theirs.t_segment_rad,
+                kDeg * theirs.t_world_rad, kDeg * theirs.r_world_rad, kDeg * theirs.t_segment_rad,
                 kDeg * theirs.r_segment_rad);
   }
   return 0;

@@ -1,7 +1,9 @@
 #include <humsynth/synth/skeleton_comparison.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <stdexcept>
 
@@ -26,11 +28,11 @@ std::optional<Eigen::Quaterniond> FrameAlignment(const SegmentTrack& found,
   return Eigen::Quaterniond(sum.normalized());
 }
 
+}  // namespace
+
 double LineDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& g) {
   return (p - c).cross(g.normalized()).norm();
 }
-
-}  // namespace
 
 double AxisAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), std::abs(a.dot(b)));
@@ -48,6 +50,8 @@ std::vector<JointDeviation> CompareToTruth(const Skeleton& found, const SegmentF
     throw std::invalid_argument("CompareToTruth: the segment frames are of different captures");
   }
   const int reference = truth.reference_frame;
+  // Each segment's alignment once: a segment is the parent of one joint and the child of another.
+  std::map<std::string, std::optional<Eigen::Quaterniond>> alignments;
   // The found axis direction carried into the true segment frame, against the true one there.
   auto in_segment = [&](const std::string& segment, const Eigen::Vector3d& found_axis,
                         const Eigen::Vector3d& true_axis) {
@@ -57,7 +61,10 @@ std::vector<JointDeviation> CompareToTruth(const Skeleton& found, const SegmentF
     if (!f || !t || site == found.frame_sites.end() || !t->tracked[reference]) {
       return std::numeric_limits<double>::quiet_NaN();
     }
-    const std::optional<Eigen::Quaterniond> align = FrameAlignment(*f, *t);
+    auto known = alignments.find(segment);
+    if (known == alignments.end())
+      known = alignments.emplace(segment, FrameAlignment(*f, *t)).first;
+    const std::optional<Eigen::Quaterniond>& align = known->second;
     if (!align) return std::numeric_limits<double>::quiet_NaN();
     return AxisAngle(*align * (site->second.rotation().conjugate() * found_axis),
                      t->pose[reference].rotation().conjugate() * true_axis);
@@ -85,6 +92,25 @@ std::vector<JointDeviation> CompareToTruth(const Skeleton& found, const SegmentF
     out.push_back(std::move(d));
   }
   return out;
+}
+
+WorstDeviations Worst(const std::vector<JointDeviation>& deviations) {
+  WorstDeviations w;
+  for (const JointDeviation& d : deviations) {
+    if (d.type == JointType::kSpherical) w.s_centre_m = std::max(w.s_centre_m, d.centre_m);
+    const bool r = d.type == JointType::kRevolute;
+    double& world = r ? w.r_world_rad : w.t_world_rad;
+    double& segment = r ? w.r_segment_rad : w.t_segment_rad;
+    for (double a : d.axes_world_rad) world = std::max(world, a);
+    for (double a : d.axes_segment_rad) {
+      if (std::isnan(a)) {
+        ++w.segment_unknown;
+      } else {
+        segment = std::max(segment, a);
+      }
+    }
+  }
+  return w;
 }
 
 }  // namespace humsynth::synth

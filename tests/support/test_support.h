@@ -152,10 +152,4 @@ inline ::testing::AssertionResult SameDisplacement(const synth::DualQuaterniond&
   return DqNear(actual, flip ? -expected : expected, tol);
 }
 
-// Distance from point p to the line through c along g.
-inline double LineDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c,
-                           const Eigen::Vector3d& g) {
-  return (p - c).cross(g.normalized()).norm();
-}
-
 }  // namespace humsynth::testing

@@ -11,8 +11,6 @@
 namespace humsynth::synth {
 namespace {
 
-using testing::LineDistance;
-
 // 600 frames of a noise-free rom, generated once for the tests that share it.
 const Performer& NoiseFreeRom() {
   static const Performer performer = [] {

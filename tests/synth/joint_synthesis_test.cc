@@ -12,8 +12,6 @@
 namespace humsynth::synth {
 namespace {
 
-using testing::LineDistance;
-
 constexpr double kDeg = M_PI / 180.0;
 
 JointSolution Solve(const SkeletonJoint& truth, const SegmentFrames& frames,

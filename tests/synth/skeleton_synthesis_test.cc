@@ -17,8 +17,6 @@
 namespace humsynth::synth {
 namespace {
 
-using testing::LineDistance;
-
 using ::testing::HasSubstr;
 
 TEST(SynthesizeSkeleton, WholeNoiseFreePerformer) {
@@ -47,25 +45,10 @@ TEST(SynthesizeSkeleton, WholeNoiseFreePerformer) {
             1e-12);
 }
 
-struct WorstErrors {
-  double s_centre_m = 0;
-  double t_world_rad = 0, r_world_rad = 0;      // axes in the world at the reference
-  double t_segment_rad = 0, r_segment_rad = 0;  // axes in the segment each is fixed to
-};
-
-WorstErrors Worst(const SynthesisResult& found, const SegmentFrames& frames, const Performer& p) {
-  WorstErrors w;
-  for (const JointDeviation& d : CompareToTruth(found.skeleton, frames, p.truth, p.true_segments)) {
-    if (d.type == JointType::kSpherical) w.s_centre_m = std::max(w.s_centre_m, d.centre_m);
-    const bool r = d.type == JointType::kRevolute;
-    double& world = r ? w.r_world_rad : w.t_world_rad;
-    double& segment = r ? w.r_segment_rad : w.t_segment_rad;
-    for (double a : d.axes_world_rad) world = std::max(world, a);
-    for (double a : d.axes_segment_rad) {
-      EXPECT_FALSE(std::isnan(a)) << d.joint;  // every segment is tracked at the reference
-      segment = std::max(segment, a);
-    }
-  }
+WorstDeviations WorstOf(const SynthesisResult& found, const SegmentFrames& frames,
+                        const Performer& p) {
+  const WorstDeviations w = Worst(CompareToTruth(found.skeleton, frames, p.truth, p.true_segments));
+  EXPECT_EQ(w.segment_unknown, 0);  // every segment is tracked at the reference
   return w;
 }
 
@@ -84,7 +67,7 @@ TEST(SynthesizeSkeleton, NoisyRangeOfMotionMeetsTheIssuesBounds) {
   options.noise_mm = 1.0;
   const Performer p = GeneratePerformer(options);
   const SegmentFrames frames = FitSegmentFrames(p.markers, p.marker_set);
-  const WorstErrors ours = Worst(SynthesizeSkeleton(frames), frames, p);
+  const WorstDeviations ours = WorstOf(SynthesizeSkeleton(frames), frames, p);
   constexpr double kDegree = M_PI / 180;
   EXPECT_LE(ours.s_centre_m, 3e-3);
   EXPECT_LE(ours.t_segment_rad, 1.0 * kDegree);
@@ -94,7 +77,7 @@ TEST(SynthesizeSkeleton, NoisyRangeOfMotionMeetsTheIssuesBounds) {
   // The paper's model on the same frames: the reference frame's noise bends its structure.
   SynthesisOptions paper;
   paper.joint.child_offset = false;
-  const WorstErrors theirs = Worst(SynthesizeSkeleton(frames, paper), frames, p);
+  const WorstDeviations theirs = WorstOf(SynthesizeSkeleton(frames, paper), frames, p);
   EXPECT_GT(theirs.t_world_rad, ours.t_world_rad);
   EXPECT_GT(theirs.r_world_rad, ours.r_world_rad);
 }

@@ -35,10 +35,23 @@ struct JointDeviation {
 /// below √ε.
 double AxisAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
+/// The distance from point `p` to the line through `c` along `g` (any length), metres.
+double LineDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& g);
+
 /// Every joint of `found` that `truth` also has. `found_frames` are the segment frames it was
 /// synthesized from and `true_frames` the exact ones of the same capture (same frame count); both
 /// skeletons must share their reference frame. Throws std::invalid_argument otherwise.
 std::vector<JointDeviation> CompareToTruth(const Skeleton& found, const SegmentFrames& found_frames,
                                            const Skeleton& truth, const SegmentFrames& true_frames);
+
+/// The worst of each kind over a skeleton's deviations; NaN segment angles are counted, not
+/// compared.
+struct WorstDeviations {
+  double s_centre_m = 0.0;
+  double t_world_rad = 0.0, r_world_rad = 0.0;      ///< axes in the world at the reference
+  double t_segment_rad = 0.0, r_segment_rad = 0.0;  ///< axes in the segment each is fixed to
+  int segment_unknown = 0;                          ///< segment angles that were NaN
+};
+WorstDeviations Worst(const std::vector<JointDeviation>& deviations);
 
 }  // namespace humsynth::synth
