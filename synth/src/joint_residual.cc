@@ -1,5 +1,6 @@
 #include "internal/joint_residual.h"
 
+#include <array>
 #include <cmath>
 
 namespace humsynth::synth::internal {
@@ -10,7 +11,6 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 Quat Pure(const Vector3d& v) { return Quat(0, v.x(), v.y(), v.z()); }
-Quat Sum(const Quat& a, const Quat& b) { return Quat(a.coeffs() + b.coeffs()); }
 
 Matrix3d Cross(const Vector3d& v) {
   Matrix3d m;
@@ -18,11 +18,26 @@ Matrix3d Cross(const Vector3d& v) {
   return m;
 }
 
-// The hinges' rotation r(θ) and ∂r/∂θ_k, by the closed forms of joint_models.h.
-struct Hinges {
-  Quat r = Quat::Identity();
-  std::array<Quat, 3> dr = {Quat(0, 0, 0, 0), Quat(0, 0, 0, 0), Quat(0, 0, 0, 0)};
-};
+// Right multiplication by q as a matrix on (w, x, y, z): a·q = RightProduct(q)·a.
+Eigen::Matrix4d RightProduct(const Quat& q) {
+  Eigen::Matrix4d m;
+  m << q.w(), -q.x(), -q.y(), -q.z(),  //
+      q.x(), q.w(), q.z(), -q.y(),     //
+      q.y(), -q.z(), q.w(), q.x(),     //
+      q.z(), q.y(), -q.x(), q.w();
+  return m;
+}
+
+// r ↦ W·(J·K') for J = (r, (0, p × r_v)) and K' = (real, dual): (r·real, W·(J_dual·real + r·dual)).
+Eigen::Matrix<double, 8, 4> OfR(const Quat& real, const Quat& dual, const Matrix3d& point_cross,
+                                double w) {
+  const Eigen::Matrix4d right = RightProduct(real);
+  Eigen::Matrix<double, 8, 4> m;
+  m.topRows<4>() = right;
+  m.bottomRows<4>() = w * RightProduct(dual);
+  m.bottomRightCorner<4, 3>() += w * right.rightCols<3>() * point_cross;
+  return m;
+}
 
 // ceres::AngleAxisToQuaternion and its derivative (rows w, x, y, z), including its branch at 0.
 void TurnQuaternion(const Vector3d& omega, Quat* q, Eigen::Matrix<double, 4, 3>* dq) {
@@ -75,47 +90,56 @@ PreparedJoint PrepareJoint(const JointParameters& p) {
   PreparedJoint out;
   out.type = p.type;
   out.dual_weight = p.dual_weight;
-  out.point = Vector3d(p.centre[0], p.centre[1], p.centre[2]);
+  const double w = p.dual_weight;
+  const Vector3d point(p.centre[0], p.centre[1], p.centre[2]);
   Vector3d omega = Vector3d::Zero();
   switch (p.type) {
     case JointType::kSpherical:
-      out.axes = p.axes;
+      for (int k = 0; k < 3; ++k) out.axes.col(k) = p.axes[k];
       break;
     case JointType::kUniversal:
-      out.axes[0] = RotatePoint(p.rotation, p.axes[0], &out.dg1);
-      out.axes[1] = RotatePoint(p.rotation, p.axes[1], &out.dg2);
-      out.axes[2] = out.axes[0].cross(out.axes[1]);
-      omega = out.axes[2] * p.offset[0];
+      out.axes.col(0) = RotatePoint(p.rotation, p.axes[0], &out.dg1);
+      out.axes.col(1) = RotatePoint(p.rotation, p.axes[1], &out.dg2);
+      out.axes.col(2) = out.axes.col(0).cross(out.axes.col(1));
+      omega = out.axes.col(2) * p.offset[0];
       break;
     case JointType::kRevolute: {
-      out.axes[0] = Vector3d(p.centre[3], p.centre[4], p.centre[5]);
-      const Vector3d w = p.across[0] * p.offset[0] + p.across[1] * p.offset[1];
-      omega = w - out.axes[0] * out.axes[0].dot(w);
+      out.axes.col(0) = Vector3d(p.centre[3], p.centre[4], p.centre[5]);
+      const Vector3d across = p.across[0] * p.offset[0] + p.across[1] * p.offset[1];
+      omega = across - out.axes.col(0) * out.axes.col(0).dot(across);
       break;
     }
     case JointType::kRigid:
       break;
   }
+  Quat kq;
   Eigen::Matrix<double, 4, 3> dkq;
-  TurnQuaternion(omega, &out.kq, &dkq);
-  out.half_t = Pure(0.5 * Vector3d(p.offset[3], p.offset[4], p.offset[5]));
-  out.kd = out.half_t * out.kq;
-  for (int i = 0; i < 3; ++i) out.translation_kd[i] = Pure(0.5 * Vector3d::Unit(i)) * out.kq;
-  // How the structure's ambient parameters turn K: dq(ω)/dω · dω/d(parameter), per column.
+  TurnQuaternion(omega, &kq, &dkq);
+  const Quat half_t = Pure(0.5 * Vector3d(p.offset[3], p.offset[4], p.offset[5]));
+  const Matrix3d point_cross = Cross(point);
+  out.of_r = OfR(kq, half_t * kq, point_cross, w);
+  out.model.col(0) = out.of_r.col(0);
+  out.model.rightCols<3>() = out.of_r.rightCols<3>() * out.axes;
+  out.point_move = w * RightProduct(kq).rightCols<3>();
+  for (int i = 0; i < 3; ++i) {
+    out.translation.middleRows<4>(4 * i) = w * RightProduct(Pure(0.5 * Vector3d::Unit(i)) * kq);
+  }
+  // How the structure's ambient parameters turn K: dq(ω)/dω · dω/d(parameter), per column;
+  // K' = (dq, ½(0, t)·dq).
   auto add_turn = [&](int column, const Vector3d& d_omega) {
     const Eigen::Vector4d d = dkq * d_omega;
     const Quat dq(d[0], d[1], d[2], d[3]);
-    out.turns[out.turn_count++] = {column, dq, out.half_t * dq};
+    out.turns[out.turn_count++] = {column, OfR(dq, half_t * dq, point_cross, w)};
   };
   const int offset_column = StructureAmbientSize(p.type);
   if (p.type == JointType::kUniversal) {
-    const Vector3d &g1 = out.axes[0], &g2 = out.axes[1];
+    const Vector3d g1 = out.axes.col(0), g2 = out.axes.col(1);
     for (int j = 0; j < 4; ++j) {
       add_turn(3 + j, p.offset[0] * (out.dg1.col(j).cross(g2) + g1.cross(out.dg2.col(j))));
     }
-    add_turn(offset_column, out.axes[2]);
+    add_turn(offset_column, out.axes.col(2));
   } else if (p.type == JointType::kRevolute) {
-    const Vector3d& d = out.axes[0];
+    const Vector3d d = out.axes.col(0);
     const Vector3d turn_w = p.across[0] * p.offset[0] + p.across[1] * p.offset[1];
     const Matrix3d domega_dd = -(d.dot(turn_w) * Matrix3d::Identity() + d * turn_w.transpose());
     for (int i = 0; i < 3; ++i) add_turn(3 + i, domega_dd.col(i));
@@ -124,117 +148,99 @@ PreparedJoint PrepareJoint(const JointParameters& p) {
   return out;
 }
 
-void EvaluateJointResidual(const PreparedJoint& p, const ResidualVector& data, const double* theta,
-                           ResidualVector* r, AngleJacobian* d_theta,
-                           StructureJacobian* d_structure) {
-  const Vector3d& point = p.point;
-  const int dof = DegreesOfFreedom(p.type);
-  Hinges h;
-  double s[3] = {0, 0, 0}, c[3] = {1, 1, 1};
-  for (int k = 0; k < dof; ++k) {
+namespace {
+
+// The hinge coefficients β (rows w, 1, 2, 3) of r (column 0) and of ∂r/∂θ_k (column 1 + k),
+// from s_k = sin(θ_k/2), c_k = cos(θ_k/2). ∂/∂θ_k replaces s_k by ½c_k and c_k by −½s_k.
+template <int Dof>
+Eigen::Matrix<double, 4, Dof + 1> HingeCoefficients(const double* s, const double* c) {
+  Eigen::Matrix<double, 4, Dof + 1> b;
+  if constexpr (Dof == 3) {
+    const double a1 = s[0] * c[1] * c[2] + c[0] * s[1] * s[2];
+    const double a2 = c[0] * s[1] * c[2] - s[0] * c[1] * s[2];
+    const double a3 = s[0] * s[1] * c[2] + c[0] * c[1] * s[2];
+    const double a4 = c[0] * c[1] * c[2] - s[0] * s[1] * s[2];
+    b.col(0) << a4, a1, a2, a3;
+    b.col(1) << -0.5 * a1, 0.5 * a4, -0.5 * a3, 0.5 * a2;
+    b.col(2) << 0.5 * (-c[0] * s[1] * c[2] - s[0] * c[1] * s[2]),
+        0.5 * (-s[0] * s[1] * c[2] + c[0] * c[1] * s[2]),
+        0.5 * (c[0] * c[1] * c[2] + s[0] * s[1] * s[2]),
+        0.5 * (s[0] * c[1] * c[2] - c[0] * s[1] * s[2]);
+    b.col(3) << 0.5 * (-c[0] * c[1] * s[2] - s[0] * s[1] * c[2]),
+        0.5 * (-s[0] * c[1] * s[2] + c[0] * s[1] * c[2]),
+        0.5 * (-c[0] * s[1] * s[2] - s[0] * c[1] * c[2]),
+        0.5 * (-s[0] * s[1] * s[2] + c[0] * c[1] * c[2]);
+  } else if constexpr (Dof == 2) {
+    // Axes g1, g2, g1 × g2.
+    b.col(0) << c[0] * c[1], s[0] * c[1], c[0] * s[1], s[0] * s[1];
+    b.col(1) << -0.5 * s[0] * c[1], 0.5 * c[0] * c[1], -0.5 * s[0] * s[1], 0.5 * c[0] * s[1];
+    b.col(2) << -0.5 * c[0] * s[1], -0.5 * s[0] * s[1], 0.5 * c[0] * c[1], 0.5 * s[0] * c[1];
+  } else if constexpr (Dof == 1) {
+    b.col(0) << c[0], s[0], 0, 0;
+    b.col(1) << -0.5 * s[0], 0.5 * c[0], 0, 0;
+  } else {
+    b.col(0) << 1, 0, 0, 0;  // rigid: J = I
+  }
+  return b;
+}
+
+template <int Dof>
+void Evaluate(const PreparedJoint& p, const ResidualVector& data, const double* theta,
+              ResidualVector* r, AngleJacobian* d_theta, StructureJacobian* d_structure) {
+  std::array<double, Dof> s, c;
+  for (int k = 0; k < Dof; ++k) {
     s[k] = std::sin(0.5 * theta[k]);
     c[k] = std::cos(0.5 * theta[k]);
   }
-  auto rotation = [&](double b1, double b2, double b3, double b4) {
-    const Vector3d v = p.axes[0] * b1 + p.axes[1] * b2 + p.axes[2] * b3;
-    return Quat(b4, v.x(), v.y(), v.z());
-  };
-  switch (p.type) {
-    case JointType::kSpherical: {
-      const double a1 = s[0] * c[1] * c[2] + c[0] * s[1] * s[2];
-      const double a2 = c[0] * s[1] * c[2] - s[0] * c[1] * s[2];
-      const double a3 = s[0] * s[1] * c[2] + c[0] * c[1] * s[2];
-      const double a4 = c[0] * c[1] * c[2] - s[0] * s[1] * s[2];
-      h.r = rotation(a1, a2, a3, a4);
-      // ∂/∂θ_k replaces s_k by ½c_k and c_k by −½s_k.
-      h.dr[0] = rotation(0.5 * a4, -0.5 * a3, 0.5 * a2, -0.5 * a1);
-      h.dr[1] = rotation(0.5 * (-s[0] * s[1] * c[2] + c[0] * c[1] * s[2]),
-                         0.5 * (c[0] * c[1] * c[2] + s[0] * s[1] * s[2]),
-                         0.5 * (s[0] * c[1] * c[2] - c[0] * s[1] * s[2]),
-                         0.5 * (-c[0] * s[1] * c[2] - s[0] * c[1] * s[2]));
-      h.dr[2] = rotation(0.5 * (-s[0] * c[1] * s[2] + c[0] * s[1] * c[2]),
-                         0.5 * (-c[0] * s[1] * s[2] - s[0] * c[1] * c[2]),
-                         0.5 * (-s[0] * s[1] * s[2] + c[0] * c[1] * c[2]),
-                         0.5 * (-c[0] * c[1] * s[2] - s[0] * s[1] * c[2]));
-      break;
-    }
-    case JointType::kUniversal:
-      // axes: g1, g2, g1 × g2.
-      h.r = rotation(s[0] * c[1], c[0] * s[1], s[0] * s[1], c[0] * c[1]);
-      h.dr[0] =
-          rotation(0.5 * c[0] * c[1], -0.5 * s[0] * s[1], 0.5 * c[0] * s[1], -0.5 * s[0] * c[1]);
-      h.dr[1] =
-          rotation(-0.5 * s[0] * s[1], 0.5 * c[0] * c[1], 0.5 * s[0] * c[1], -0.5 * c[0] * s[1]);
-      break;
-    case JointType::kRevolute: {
-      const Vector3d& g = p.axes[0];
-      h.r = Quat(c[0], s[0] * g.x(), s[0] * g.y(), s[0] * g.z());
-      h.dr[0] = Quat(-0.5 * s[0], 0.5 * c[0] * g.x(), 0.5 * c[0] * g.y(), 0.5 * c[0] * g.z());
-      break;
-    }
-    case JointType::kRigid:
-      break;
-  }
-
-  // J = (r, (0, p × r_v)); K = (q(ω), ½(0, t)·q(ω)); M = J·K.
-  const Quat j_dual = Pure(point.cross(h.r.vec()));
-  const Quat m_real = h.r * p.kq;
-  const Quat m_dual = Sum(j_dual * p.kq, h.r * p.kd);
-  const double w = p.dual_weight;
-  auto put = [w](const Quat& real, const Quat& dual, auto column) {
-    column << real.w(), real.x(), real.y(), real.z(), w * dual.w(), w * dual.x(), w * dual.y(),
-        w * dual.z();
-  };
-  put(m_real, m_dual, r->col(0));
-  r->head<4>() -= data.head<4>();
-  r->tail<4>() -= w * data.tail<4>();
-
-  // A change (dr, dJ_dual) of J, and (dkq, dkd) of K, moves M by
-  // (dr·kq + r·dkq, dJ_dual·kq + J_dual·dkq + dr·kd + r·dkd).
-  auto hinge_change = [&](const Quat& dr, const Quat& dj_dual, auto column) {
-    put(dr * p.kq, Sum(dj_dual * p.kq, dr * p.kd), column);
-  };
-
-  if (d_theta) {
-    for (int k = 0; k < dof; ++k) {
-      hinge_change(h.dr[k], Pure(point.cross(h.dr[k].vec())), d_theta->col(k));
-    }
-  }
+  const Eigen::Matrix<double, 4, Dof + 1> b = HingeCoefficients<Dof>(s.data(), c.data());
+  const Eigen::Matrix<double, 8, Dof + 1> m = p.model * b;
+  r->head<4>() = m.col(0).template head<4>() - data.head<4>();
+  r->tail<4>() = m.col(0).template tail<4>() - p.dual_weight * data.tail<4>();
+  if (d_theta) d_theta->leftCols<Dof>() = m.template rightCols<Dof>();
   if (!d_structure) return;
   StructureJacobian& js = *d_structure;
   js.setZero();
-  // The point: J's dual part only.
-  for (int i = 0; i < 3; ++i) {
-    const Quat dj_dual = Pure(Vector3d::Unit(i).cross(h.r.vec()));
-    put(Quat(0, 0, 0, 0), dj_dual * p.kq, js.col(i));
-  }
-  // The axes' parameters through the hinges.
-  if (p.type == JointType::kUniversal) {
-    const Vector3d &g1 = p.axes[0], &g2 = p.axes[1];
-    const Matrix3d dv_dg1 = s[0] * c[1] * Matrix3d::Identity() - s[0] * s[1] * Cross(g2);
-    const Matrix3d dv_dg2 = c[0] * s[1] * Matrix3d::Identity() + s[0] * s[1] * Cross(g1);
-    const Eigen::Matrix<double, 3, 4> dv = dv_dg1 * p.dg1 + dv_dg2 * p.dg2;
-    for (int j = 0; j < 4; ++j) {
-      hinge_change(Pure(dv.col(j)), Pure(point.cross(dv.col(j))), js.col(3 + j));
-    }
-  } else if (p.type == JointType::kRevolute) {
-    for (int i = 0; i < 3; ++i) {
-      const Vector3d dv = s[0] * Vector3d::Unit(i);
-      hinge_change(Pure(dv), Pure(point.cross(dv)), js.col(3 + i));
-    }
+  Eigen::Vector4d rotation;  // r(θ) itself, (w, x, y, z)
+  rotation << b(0, 0), p.axes * b.col(0).template tail<3>();
+  const Vector3d r_v = rotation.tail<3>();
+  // The point: J's dual part only, (0, δp × r_v).
+  js.block<4, 3>(4, 0) = p.point_move * Cross(-r_v);
+  // The axes' parameters through the hinges: ∂r_v = Σ β_k·∂a_k, r_w untouched.
+  if constexpr (Dof == 2) {
+    const Vector3d g1 = p.axes.col(0), g2 = p.axes.col(1);
+    const Eigen::Matrix<double, 3, 4> dv =
+        b(1, 0) * p.dg1 + b(2, 0) * p.dg2 + b(3, 0) * (Cross(g1) * p.dg2 - Cross(g2) * p.dg1);
+    js.block<8, 4>(0, 3) = p.of_r.rightCols<3>() * dv;
+  } else if constexpr (Dof == 1) {
+    js.block<8, 3>(0, 3) = b(1, 0) * p.of_r.rightCols<3>();
   }
   // Everything that turns K (the offset's turn, and the axes it is measured from).
   for (int k = 0; k < p.turn_count; ++k) {
-    const PreparedJoint::Turn& turn = p.turns[k];
-    Eigen::Matrix<double, 8, 1> column;
-    put(h.r * turn.dq, Sum(j_dual * turn.dq, h.r * turn.half_t_dq), column.col(0));
-    js.col(turn.column) += column;
+    js.col(p.turns[k].column) += p.turns[k].of_r * rotation;
   }
   // The offset's translation: K's dual part only.
-  const int offset_column = StructureAmbientSize(p.type);
+  const int offset_column = StructureAmbientSize(p.type) + 3;
   for (int i = 0; i < 3; ++i) {
-    put(Quat(0, 0, 0, 0), h.r * p.translation_kd[i], js.col(offset_column + 3 + i));
+    js.block<4, 1>(4, offset_column + i) = p.translation.middleRows<4>(4 * i) * rotation;
   }
+}
+
+}  // namespace
+
+void EvaluateJointResidual(const PreparedJoint& p, const ResidualVector& data, const double* theta,
+                           ResidualVector* r, AngleJacobian* d_theta,
+                           StructureJacobian* d_structure) {
+  switch (p.type) {
+    case JointType::kSpherical:
+      return Evaluate<3>(p, data, theta, r, d_theta, d_structure);
+    case JointType::kUniversal:
+      return Evaluate<2>(p, data, theta, r, d_theta, d_structure);
+    case JointType::kRevolute:
+      return Evaluate<1>(p, data, theta, r, d_theta, d_structure);
+    case JointType::kRigid:
+      break;
+  }
+  Evaluate<0>(p, data, theta, r, d_theta, d_structure);
 }
 
 bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& data, double* theta,

@@ -37,26 +37,30 @@ using ResidualVector = Eigen::Matrix<double, 8, 1>;
 using AngleJacobian = Eigen::Matrix<double, 8, 3>;  ///< the first dof columns are used
 using StructureJacobian = Eigen::Matrix<double, 8, kMaxAmbient>;
 
-/// What of the residual depends on the structure alone, worked out once for all samples: the
-/// hinge axes, the offset K and how the structure's parameters turn it.
+/// What of the residual depends on the structure alone, worked out once for all samples. The
+/// hinges' rotation is r(θ) = (β_w, β_1·a_1 + β_2·a_2 + β_3·a_3) for the axes a_k and hinge
+/// coefficients β(θ) (closed forms of joint_models.h), and J = (r, (0, p × r_v)) is linear in r,
+/// as is M = J·K in J, so W·M = model·β: one 8 × 4 matrix per structure leaves a sample a few
+/// sines and one small product. The derivatives are linear maps of r the same way.
 struct PreparedJoint {
   JointType type = JointType::kRigid;
   double dual_weight = 1.0;
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< S, T: the centre; R: the line's point
-  /// S: the triad; T: g1, g2, g1 × g2; R: the direction.
-  std::array<Eigen::Vector3d, 3> axes = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                         Eigen::Vector3d::Zero()};
+  /// S: the triad; T: g1, g2, g1 × g2; R: the direction (columns; the rest zero).
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Zero();
   Eigen::Matrix<double, 3, 4> dg1 = Eigen::Matrix<double, 3, 4>::Zero();  ///< T: ∂g1/∂rotation
   Eigen::Matrix<double, 3, 4> dg2 = Eigen::Matrix<double, 3, 4>::Zero();  ///< T: ∂g2/∂rotation
-  Eigen::Quaterniond kq = Eigen::Quaterniond::Identity();                 ///< K's real part
-  Eigen::Quaterniond kd{0, 0, 0, 0};                                      ///< K's dual part
-  Eigen::Quaterniond half_t{0, 0, 0, 0};                                  ///< ½(0, t)
-  std::array<Eigen::Quaterniond, 3> translation_kd;  ///< ∂kd/∂t_i = ½(0, e_i)·kq
-  /// An ambient parameter that turns K: its column, ∂kq and ½(0, t)·∂kq.
+  using Map = Eigen::Matrix<double, 8, 4>;
+  Map model = Map::Zero();  ///< β (w, 1, 2, 3) ↦ W·M
+  Map of_r = Map::Zero();   ///< r (w, x, y, z) ↦ W·M
+  /// ∂(W·M)/∂p = point_move·[r_v]×ᵀ in the dual rows: the centre (or line point) moves J's dual
+  /// part by (0, δp × r_v).
+  Eigen::Matrix<double, 4, 3> point_move = Eigen::Matrix<double, 4, 3>::Zero();
+  /// ∂(W·M)/∂t_i = translation.block<4, 4>(4i, 0)·r in the dual rows (K's translation).
+  Eigen::Matrix<double, 12, 4> translation = Eigen::Matrix<double, 12, 4>::Zero();
+  /// An ambient parameter that turns K: its column, and r ↦ ∂(W·M)/∂(parameter).
   struct Turn {
     int column = 0;
-    Eigen::Quaterniond dq{0, 0, 0, 0};
-    Eigen::Quaterniond half_t_dq{0, 0, 0, 0};
+    Map of_r = Map::Zero();
   };
   std::array<Turn, 5> turns;  ///< T: 4 rotation parameters + k0; R: 3 direction + k0, k1
   int turn_count = 0;
