@@ -184,15 +184,40 @@ Eigen::Matrix<double, 4, Dof + 1> HingeCoefficients(const double* s, const doubl
   return b;
 }
 
+// sin(θ_k/2) and cos(θ_k/2), carried across a small step by the angle-sum formulas with
+// series for the step's own half angle: a sine and cosine cost ~100 instructions, the series ~15.
 template <int Dof>
-void Evaluate(const PreparedJoint& p, const ResidualVector& data, const double* theta,
-              ResidualVector* r, AngleJacobian* d_theta, StructureJacobian* d_structure) {
+struct HalfAngles {
   std::array<double, Dof> s, c;
-  for (int k = 0; k < Dof; ++k) {
-    s[k] = std::sin(0.5 * theta[k]);
-    c[k] = std::cos(0.5 * theta[k]);
+
+  explicit HalfAngles(const double* theta) {
+    for (int k = 0; k < Dof; ++k) {
+      s[k] = std::sin(0.5 * theta[k]);
+      c[k] = std::cos(0.5 * theta[k]);
+    }
   }
-  const Eigen::Matrix<double, 4, Dof + 1> b = HingeCoefficients<Dof>(s.data(), c.data());
+  /// θ_k += step, with `theta_k` the sum already taken (for the large-step fallback).
+  void Advance(int k, double step, double theta_k) {
+    const double h = 0.5 * step;
+    // Past |h| = 0.05 the series' next terms (h¹⁰/10!, h¹¹/11!) reach 1e-20 of 1.
+    if (!(std::abs(h) <= 0.05)) {
+      s[k] = std::sin(0.5 * theta_k);
+      c[k] = std::cos(0.5 * theta_k);
+      return;
+    }
+    const double h2 = h * h;
+    const double sin_h = h * (1 - h2 / 6 * (1 - h2 / 20 * (1 - h2 / 42 * (1 - h2 / 72))));
+    const double cos_h = 1 - h2 / 2 * (1 - h2 / 12 * (1 - h2 / 30 * (1 - h2 / 56)));
+    const double s_k = s[k];
+    s[k] = s_k * cos_h + c[k] * sin_h;
+    c[k] = c[k] * cos_h - s_k * sin_h;
+  }
+};
+
+template <int Dof>
+void Evaluate(const PreparedJoint& p, const ResidualVector& data, const HalfAngles<Dof>& half,
+              ResidualVector* r, AngleJacobian* d_theta, StructureJacobian* d_structure) {
+  const Eigen::Matrix<double, 4, Dof + 1> b = HingeCoefficients<Dof>(half.s.data(), half.c.data());
   const Eigen::Matrix<double, 8, Dof + 1> m = p.model * b;
   r->head<4>() = m.col(0).template head<4>() - data.head<4>();
   r->tail<4>() = m.col(0).template tail<4>() - p.dual_weight * data.tail<4>();
@@ -232,21 +257,52 @@ void EvaluateJointResidual(const PreparedJoint& p, const ResidualVector& data, c
                            StructureJacobian* d_structure) {
   switch (p.type) {
     case JointType::kSpherical:
-      return Evaluate<3>(p, data, theta, r, d_theta, d_structure);
+      return Evaluate<3>(p, data, HalfAngles<3>(theta), r, d_theta, d_structure);
     case JointType::kUniversal:
-      return Evaluate<2>(p, data, theta, r, d_theta, d_structure);
+      return Evaluate<2>(p, data, HalfAngles<2>(theta), r, d_theta, d_structure);
     case JointType::kRevolute:
-      return Evaluate<1>(p, data, theta, r, d_theta, d_structure);
+      return Evaluate<1>(p, data, HalfAngles<1>(theta), r, d_theta, d_structure);
     case JointType::kRigid:
       break;
   }
-  Evaluate<0>(p, data, theta, r, d_theta, d_structure);
+  Evaluate<0>(p, data, HalfAngles<0>(theta), r, d_theta, d_structure);
 }
 
-bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& data, double* theta,
-                       ResidualVector* r_out, AngleJacobian* d_theta,
-                       StructureJacobian* d_structure, bool near) {
-  const int dof = DegreesOfFreedom(parameters.type);
+namespace {
+
+// The Gauss–Newton step −(JᵀJ)⁻¹Jᵀr of at most three unknowns, written out (JᵀJ is positive
+// definite: the hinge derivatives are never parallel): LDLᵀ for three, which needs no square
+// root and stays stable on the ill-conditioned JᵀJ near gimbal lock.
+template <int Dof>
+Eigen::Matrix<double, Dof, 1> NormalStep(const Eigen::Matrix<double, 8, Dof>& j,
+                                         const ResidualVector& r) {
+  const Eigen::Matrix<double, Dof, Dof> a = j.transpose() * j;
+  const Eigen::Matrix<double, Dof, 1> g = -j.transpose() * r;
+  Eigen::Matrix<double, Dof, 1> x;
+  if constexpr (Dof == 1) {
+    x[0] = g[0] / a(0, 0);
+  } else if constexpr (Dof == 2) {
+    const double det = a(0, 0) * a(1, 1) - a(1, 0) * a(1, 0);
+    x << (a(1, 1) * g[0] - a(1, 0) * g[1]) / det, (a(0, 0) * g[1] - a(1, 0) * g[0]) / det;
+  } else {
+    const double d0 = a(0, 0);
+    const double l10 = a(1, 0) / d0, l20 = a(2, 0) / d0;
+    const double d1 = a(1, 1) - l10 * a(1, 0);
+    const double l21 = (a(2, 1) - l20 * a(1, 0)) / d1;
+    const double d2 = a(2, 2) - l20 * a(2, 0) - l21 * l21 * d1;
+    const double y1 = g[1] - l10 * g[0];
+    const double y2 = g[2] - l20 * g[0] - l21 * y1;
+    x[2] = y2 / d2;
+    x[1] = y1 / d1 - l21 * x[2];
+    x[0] = g[0] / d0 - l10 * x[1] - l20 * x[2];
+  }
+  return x;
+}
+
+template <int Dof>
+bool Solve(const PreparedJoint& parameters, const ResidualVector& data, double* theta,
+           ResidualVector* r_out, AngleJacobian* d_theta, StructureJacobian* d_structure,
+           bool near) {
   // Gauss–Newton converges linearly at a rate set by the residual (≲1e-2 for capture data) and
   // quadratically on exact data. The ratio of two successive steps measures that rate, so the
   // error left after a step is about step × ratio; below 1e-10 rad it moves the reduced cost by
@@ -261,10 +317,7 @@ bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& da
   ResidualVector r;
   AngleJacobian own_j;
   AngleJacobian& j = d_theta ? *d_theta : own_j;
-  if (dof == 0) {
-    if (r_out) EvaluateJointResidual(parameters, data, theta, r_out, &j, d_structure);
-    return true;
-  }
+  HalfAngles<Dof> half(theta);
   // The structure derivative is wanted only at the last step's start. A step is likely the
   // last when the start was predicted to first order (`near`) or the previous step was under
   // 1e-3 rad (at rates ≲1e-2 the next is then under the tolerance); a guess that turns out wrong
@@ -274,38 +327,46 @@ bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& da
   for (int step = 0; step < kMaxSteps; ++step) {
     const bool last_chance = step + 1 == kMaxSteps;
     const bool with_structure = r_out && d_structure && (previous < kLikelyLast || last_chance);
-    EvaluateJointResidual(parameters, data, theta, &r, &j, with_structure ? d_structure : nullptr);
-    // The normal equations of at most three unknowns, by Cholesky (JᵀJ is positive definite:
-    // the hinge derivatives are never parallel).
-    Eigen::Vector3d delta = Eigen::Vector3d::Zero();
-    switch (dof) {
-      case 1:
-        delta[0] = -j.col(0).dot(r) / j.col(0).squaredNorm();
-        break;
-      case 2: {
-        const Eigen::Matrix<double, 8, 2> a = j.leftCols<2>();
-        delta.head<2>() = (a.transpose() * a).llt().solve(-a.transpose() * r);
-        break;
-      }
-      default:
-        delta = (j.transpose() * j).llt().solve(-j.transpose() * r);
-        break;
-    }
+    Evaluate<Dof>(parameters, data, half, &r, &j, with_structure ? d_structure : nullptr);
+    const Eigen::Matrix<double, 8, Dof> jacobian = j.leftCols<Dof>();
+    const Eigen::Matrix<double, Dof, 1> delta = NormalStep<Dof>(jacobian, r);
     if (!delta.allFinite()) return false;
-    for (int k = 0; k < dof; ++k) theta[k] += delta[k];
-    const double size = delta.norm();  // (its unused entries are zero)
+    for (int k = 0; k < Dof; ++k) {
+      theta[k] += delta[k];
+      half.Advance(k, delta[k], theta[k]);
+    }
+    const double size = delta.norm();
     const bool done = size < kStepTolerance || (step > 0 && size * size < kErrorLeft * previous);
     if (done || last_chance) {
       if (!r_out) return true;
       if (with_structure || !d_structure) {
-        *r_out = r + j.leftCols(dof) * delta.head(dof);
+        *r_out = r + jacobian * delta;
       } else {
-        EvaluateJointResidual(parameters, data, theta, r_out, &j, d_structure);
+        Evaluate<Dof>(parameters, data, half, r_out, &j, d_structure);
       }
       return true;
     }
     previous = size;
   }
+  return true;
+}
+
+}  // namespace
+
+bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& data, double* theta,
+                       ResidualVector* r_out, AngleJacobian* d_theta,
+                       StructureJacobian* d_structure, bool near) {
+  switch (parameters.type) {
+    case JointType::kSpherical:
+      return Solve<3>(parameters, data, theta, r_out, d_theta, d_structure, near);
+    case JointType::kUniversal:
+      return Solve<2>(parameters, data, theta, r_out, d_theta, d_structure, near);
+    case JointType::kRevolute:
+      return Solve<1>(parameters, data, theta, r_out, d_theta, d_structure, near);
+    case JointType::kRigid:
+      break;
+  }
+  if (r_out) EvaluateJointResidual(parameters, data, theta, r_out, d_theta, d_structure);
   return true;
 }
 
