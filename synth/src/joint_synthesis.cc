@@ -619,7 +619,13 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     std::vector<SampleBlock> samples;
     samples.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
-      DualQuaterniond x = to_local * motion.relative[i] * from_local;
+      // T(−o)·X·T(o) = (q, d + (0, q_v × o)), without the two products.
+      const DualQuaterniond& captured = motion.relative[i];
+      const Eigen::Vector3d shift = captured.real().vec().cross(o);
+      DualQuaterniond x(captured.real(),
+                        Eigen::Quaterniond(captured.dual().w(), captured.dual().x() + shift.x(),
+                                           captured.dual().y() + shift.y(),
+                                           captured.dual().z() + shift.z()));
       // J(θ + 2π) = −J(θ): match the data's sign to the starting model so that each frame's
       // angles stay on the branch they start on.
       const DualQuaterniond start_model = local.displacement(&out.angles[i * dof]);
