@@ -215,14 +215,26 @@ struct HalfAngles {
 };
 
 template <int Dof>
-void Evaluate(const PreparedJoint& p, const ResidualVector& data, const HalfAngles<Dof>& half,
-              ResidualVector* r, AngleJacobian* d_theta, StructureJacobian* d_structure) {
-  const Eigen::Matrix<double, 4, Dof + 1> b = HingeCoefficients<Dof>(half.s.data(), half.c.data());
+using Coefficients = Eigen::Matrix<double, 4, Dof + 1>;
+
+// The residual and (when not null) its angle derivative; gives the hinge coefficients they came
+// from, for StructureDerivative.
+template <int Dof>
+Coefficients<Dof> Evaluate(const PreparedJoint& p, const ResidualVector& data,
+                           const HalfAngles<Dof>& half, ResidualVector* r, AngleJacobian* d_theta) {
+  const Coefficients<Dof> b = HingeCoefficients<Dof>(half.s.data(), half.c.data());
   const Eigen::Matrix<double, 8, Dof + 1> m = p.model * b;
   r->head<4>() = m.col(0).template head<4>() - data.head<4>();
   r->tail<4>() = m.col(0).template tail<4>() - p.dual_weight * data.tail<4>();
   if (d_theta) d_theta->leftCols<Dof>() = m.template rightCols<Dof>();
-  if (!d_structure) return;
+  return b;
+}
+
+// The residual's derivative in the structure's ambient parameters, at the angles whose hinge
+// coefficients are `b`.
+template <int Dof>
+void StructureDerivative(const PreparedJoint& p, const Coefficients<Dof>& b,
+                         StructureJacobian* d_structure) {
   StructureJacobian& js = *d_structure;
   js.setZero();
   Eigen::Vector4d rotation;  // r(θ) itself, (w, x, y, z)
@@ -250,6 +262,13 @@ void Evaluate(const PreparedJoint& p, const ResidualVector& data, const HalfAngl
   }
 }
 
+template <int Dof>
+void EvaluateAll(const PreparedJoint& p, const ResidualVector& data, const double* theta,
+                 ResidualVector* r, AngleJacobian* d_theta, StructureJacobian* d_structure) {
+  const Coefficients<Dof> b = Evaluate<Dof>(p, data, HalfAngles<Dof>(theta), r, d_theta);
+  if (d_structure) StructureDerivative<Dof>(p, b, d_structure);
+}
+
 }  // namespace
 
 void EvaluateJointResidual(const PreparedJoint& p, const ResidualVector& data, const double* theta,
@@ -257,15 +276,15 @@ void EvaluateJointResidual(const PreparedJoint& p, const ResidualVector& data, c
                            StructureJacobian* d_structure) {
   switch (p.type) {
     case JointType::kSpherical:
-      return Evaluate<3>(p, data, HalfAngles<3>(theta), r, d_theta, d_structure);
+      return EvaluateAll<3>(p, data, theta, r, d_theta, d_structure);
     case JointType::kUniversal:
-      return Evaluate<2>(p, data, HalfAngles<2>(theta), r, d_theta, d_structure);
+      return EvaluateAll<2>(p, data, theta, r, d_theta, d_structure);
     case JointType::kRevolute:
-      return Evaluate<1>(p, data, HalfAngles<1>(theta), r, d_theta, d_structure);
+      return EvaluateAll<1>(p, data, theta, r, d_theta, d_structure);
     case JointType::kRigid:
       break;
   }
-  Evaluate<0>(p, data, HalfAngles<0>(theta), r, d_theta, d_structure);
+  EvaluateAll<0>(p, data, theta, r, d_theta, d_structure);
 }
 
 namespace {
@@ -301,8 +320,7 @@ Eigen::Matrix<double, Dof, 1> NormalStep(const Eigen::Matrix<double, 8, Dof>& j,
 
 template <int Dof>
 bool Solve(const PreparedJoint& parameters, const ResidualVector& data, double* theta,
-           ResidualVector* r_out, AngleJacobian* d_theta, StructureJacobian* d_structure,
-           bool near) {
+           ResidualVector* r_out, AngleJacobian* d_theta, StructureJacobian* d_structure) {
   // Gauss–Newton converges linearly at a rate set by the residual (≲1e-2 for capture data) and
   // quadratically on exact data. The ratio of two successive steps measures that rate, so the
   // error left after a step is about step × ratio; below 1e-10 rad it moves the reduced cost by
@@ -317,17 +335,10 @@ bool Solve(const PreparedJoint& parameters, const ResidualVector& data, double* 
   ResidualVector r;
   AngleJacobian own_j;
   AngleJacobian& j = d_theta ? *d_theta : own_j;
+  double previous = 1.0;
   HalfAngles<Dof> half(theta);
-  // The structure derivative is wanted only at the last step's start. A step is likely the
-  // last when the start was predicted to first order (`near`) or the previous step was under
-  // 1e-3 rad (at rates ≲1e-2 the next is then under the tolerance); a guess that turns out wrong
-  // costs one more evaluation at the end.
-  constexpr double kLikelyLast = 1e-3;
-  double previous = near ? 0.0 : 1.0;
   for (int step = 0; step < kMaxSteps; ++step) {
-    const bool last_chance = step + 1 == kMaxSteps;
-    const bool with_structure = r_out && d_structure && (previous < kLikelyLast || last_chance);
-    Evaluate<Dof>(parameters, data, half, &r, &j, with_structure ? d_structure : nullptr);
+    const Coefficients<Dof> b = Evaluate<Dof>(parameters, data, half, &r, &j);
     const Eigen::Matrix<double, 8, Dof> jacobian = j.leftCols<Dof>();
     const Eigen::Matrix<double, Dof, 1> delta = NormalStep<Dof>(jacobian, r);
     if (!delta.allFinite()) return false;
@@ -336,14 +347,11 @@ bool Solve(const PreparedJoint& parameters, const ResidualVector& data, double* 
       half.Advance(k, delta[k], theta[k]);
     }
     const double size = delta.norm();
-    const bool done = size < kStepTolerance || (step > 0 && size * size < kErrorLeft * previous);
-    if (done || last_chance) {
+    if (size < kStepTolerance || (step > 0 && size * size < kErrorLeft * previous) ||
+        step + 1 == kMaxSteps) {
       if (!r_out) return true;
-      if (with_structure || !d_structure) {
-        *r_out = r + jacobian * delta;
-      } else {
-        Evaluate<Dof>(parameters, data, half, r_out, &j, d_structure);
-      }
+      *r_out = r + jacobian * delta;
+      if (d_structure) StructureDerivative<Dof>(parameters, b, d_structure);
       return true;
     }
     previous = size;
@@ -355,14 +363,14 @@ bool Solve(const PreparedJoint& parameters, const ResidualVector& data, double* 
 
 bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& data, double* theta,
                        ResidualVector* r_out, AngleJacobian* d_theta,
-                       StructureJacobian* d_structure, bool near) {
+                       StructureJacobian* d_structure) {
   switch (parameters.type) {
     case JointType::kSpherical:
-      return Solve<3>(parameters, data, theta, r_out, d_theta, d_structure, near);
+      return Solve<3>(parameters, data, theta, r_out, d_theta, d_structure);
     case JointType::kUniversal:
-      return Solve<2>(parameters, data, theta, r_out, d_theta, d_structure, near);
+      return Solve<2>(parameters, data, theta, r_out, d_theta, d_structure);
     case JointType::kRevolute:
-      return Solve<1>(parameters, data, theta, r_out, d_theta, d_structure, near);
+      return Solve<1>(parameters, data, theta, r_out, d_theta, d_structure);
     case JointType::kRigid:
       break;
   }

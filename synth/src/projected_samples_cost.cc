@@ -53,7 +53,7 @@ bool RunSamples(const SamplePass& pass, Eigen::MatrixXd* normal_out, Eigen::Vect
       for (int k = 0; k < Dof; ++k) theta[k] += step[k];
     }
     if (!SolveSampleAngles(*pass.parameters, pass.samples->data[i], theta, &r, &j_theta,
-                           pass.angles_only ? nullptr : &j_s, pass.predict)) {
+                           pass.angles_only ? nullptr : &j_s)) {
       return false;
     }
     *squares += r.squaredNorm();
@@ -328,8 +328,7 @@ int ProjectedSamplesCost::PredictAnglesAt(double const* const* parameters,
       largest = std::max(largest, std::abs(move[k]));
     }
     if (largest <= solve_past) continue;
-    if (!SolveSampleAngles(prepared, samples_->data[begin_ + i], theta, nullptr, nullptr, nullptr,
-                           /*near=*/true)) {
+    if (!SolveSampleAngles(prepared, samples_->data[begin_ + i], theta)) {
       return -1;
     }
     ++solved;

@@ -80,10 +80,9 @@ void EvaluateJointResidual(const PreparedJoint& parameters, const ResidualVector
 /// residual at the returned angles, with `d_theta` and `d_structure` (when not null) evaluated at
 /// the last step's start: a step that ends the solve is below 1e-5 rad (or leaves, by the
 /// observed rate, under 1e-10), so the residual is carried across it to first order (error
-/// ~1e-10) and the derivatives are ~1e-5 stale, which Levenberg–Marquardt does not notice. `near`:
-/// `theta` is a first-order prediction, so the first step is likely the last.
+/// ~1e-10) and the derivatives are ~1e-5 stale, which Levenberg–Marquardt does not notice.
 bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& data, double* theta,
                        ResidualVector* r = nullptr, AngleJacobian* d_theta = nullptr,
-                       StructureJacobian* d_structure = nullptr, bool near = false);
+                       StructureJacobian* d_structure = nullptr);
 
 }  // namespace humsynth::synth::internal
