@@ -25,50 +25,53 @@ DualQuaterniond RigidCorrection(const double* x, const Eigen::Vector3d& c) {
 // How many of x's numbers a link owns: its hinges, or 6 for a rigid link (RigidCorrection).
 int Unknowns(const ReferenceLink& link) { return link.joint.dof() ? link.joint.dof() : 6; }
 
-// K_child of every link at angles x (all links' hinges, in link order).
-std::vector<DualQuaterniond> ChildOffsets(const std::vector<ReferenceLink>& links,
-                                          const std::vector<int>& first, const Eigen::VectorXd& x) {
-  std::vector<DualQuaterniond> offsets(links.size());
-  for (std::size_t j = 0; j < links.size(); ++j) {
+// K_child of links `from` onward at angles x (all links' hinges, in link order); the earlier
+// links' offsets are kept (a link's parent comes before it, so a change of link `from`'s own
+// unknowns moves no earlier link).
+void ChildOffsets(const std::vector<ReferenceLink>& links, const std::vector<int>& first,
+                  const Eigen::VectorXd& x, std::size_t from,
+                  std::vector<DualQuaterniond>* offsets) {
+  offsets->resize(links.size());
+  for (std::size_t j = from; j < links.size(); ++j) {
     const ReferenceLink& link = links[j];
     const DualQuaterniond base =
-        link.parent < 0 ? DualQuaterniond::Identity() : offsets[link.parent];
+        link.parent < 0 ? DualQuaterniond::Identity() : (*offsets)[link.parent];
     if (link.joint.dof() == 0) {
       // A rigid joint: the child's reference pose itself, 6 unknowns (turn, shift) about its
       // centre, so its own and its descendants' markers place it (the thorax: trunk and arms).
-      offsets[j] = base * RigidCorrection(&x[first[j]], link.joint.center) * link.offset;
+      (*offsets)[j] = base * RigidCorrection(&x[first[j]], link.joint.center) * link.offset;
       continue;
     }
-    offsets[j] = base * link.joint.displacement(&x[first[j]]) * link.offset;
+    (*offsets)[j] = base * link.joint.displacement(&x[first[j]]) * link.offset;
   }
-  return offsets;
 }
 
-// Every link's child markers seen at the reference, placed by the offsets.
-Eigen::VectorXd MarkerResiduals(const std::vector<ReferenceLink>& links,
-                                const std::vector<DualQuaterniond>& offsets, std::size_t count) {
-  Eigen::VectorXd r(3 * count);
-  std::size_t row = 0;
-  for (std::size_t j = 0; j < links.size(); ++j) {
+// Every link's child markers seen at the reference, placed by the offsets, from link `from` on
+// (rows `row` onward; the earlier rows of `r` are kept).
+void MarkerResiduals(const std::vector<ReferenceLink>& links,
+                     const std::vector<DualQuaterniond>& offsets, std::size_t from, std::size_t row,
+                     Eigen::VectorXd* r) {
+  for (std::size_t j = from; j < links.size(); ++j) {
     const SegmentTrack* child = links[j].child;
     if (!child || child->marker_shape.size() != child->reference_markers.size()) continue;
     for (std::size_t k = 0; k < child->marker_shape.size(); ++k) {
       if (!child->reference_markers[k].allFinite()) continue;
-      r.segment<3>(3 * row++) =
+      r->segment<3>(3 * row++) =
           offsets[j].transformPoint(child->marker_shape[k]) - child->reference_markers[k];
     }
   }
-  return r;
 }
 
 }  // namespace
 
 std::vector<std::vector<double>> ReferenceAngles(const std::vector<ReferenceLink>& links) {
   std::vector<int> first(links.size(), 0);
+  std::vector<std::size_t> first_row(links.size(), 0);  // each link's first marker residual
   int unknowns = 0;
   std::size_t markers = 0;
   for (std::size_t j = 0; j < links.size(); ++j) {
     first[j] = unknowns;
+    first_row[j] = markers;
     unknowns += Unknowns(links[j]);
     const SegmentTrack* child = links[j].child;
     if (!child || child->marker_shape.size() != child->reference_markers.size()) continue;
@@ -82,14 +85,28 @@ std::vector<std::vector<double>> ReferenceAngles(const std::vector<ReferenceLink
     // adds 1e-16 / 1e-7): that moves the fixed point, where Jᵀr = 0, by ~1e-7·|r|/|J| ≈ 1e-9
     // rad, and costs half the evaluations of central ones. A damping of 1e-12 m² per rad² keeps
     // hinges no marker constrains (BVH, hidden markers) at zero.
-    constexpr double kStep = 1e-7;
+    // Steps below 1e-8 are that shift's noise (on a 1,500-frame dance they went 3e-8, 3e-9,
+    // 1e-9, 2e-9 without end), so the fit stops there, ~1e-9 rad from its fixed point at the
+    // convergence rate measured there (~0.04).
+    // A link's unknowns move only its own and later links' markers, so each difference
+    // recomputes those alone (the rest of its column is exactly zero).
+    constexpr double kStep = 1e-7, kSmallestStep = 1e-8;
+    std::vector<DualQuaterniond> offsets, moved;
+    Eigen::VectorXd r(3 * markers), plus_r(3 * markers);
     for (int iteration = 0; iteration < 8; ++iteration) {
-      const Eigen::VectorXd r = MarkerResiduals(links, ChildOffsets(links, first, x), markers);
-      Eigen::MatrixXd jac(r.size(), unknowns);
-      for (int u = 0; u < unknowns; ++u) {
-        Eigen::VectorXd plus = x;
-        plus[u] += kStep;
-        jac.col(u) = (MarkerResiduals(links, ChildOffsets(links, first, plus), markers) - r) / kStep;
+      ChildOffsets(links, first, x, 0, &offsets);
+      MarkerResiduals(links, offsets, 0, 0, &r);
+      Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(r.size(), unknowns);
+      for (std::size_t j = 0; j < links.size(); ++j) {
+        const Eigen::Index rows = r.size() - 3 * static_cast<Eigen::Index>(first_row[j]);
+        for (int u = first[j]; u < first[j] + Unknowns(links[j]); ++u) {
+          Eigen::VectorXd plus = x;
+          plus[u] += kStep;
+          moved = offsets;
+          ChildOffsets(links, first, plus, j, &moved);
+          MarkerResiduals(links, moved, j, first_row[j], &plus_r);
+          jac.col(u).tail(rows) = (plus_r.tail(rows) - r.tail(rows)) / kStep;
+        }
       }
       Eigen::MatrixXd normal = jac.transpose() * jac;
       normal.diagonal().array() += 1e-12;
@@ -99,7 +116,7 @@ std::vector<std::vector<double>> ReferenceAngles(const std::vector<ReferenceLink
         break;
       }
       x += step;
-      if (step.norm() < 1e-12) break;
+      if (step.norm() < kSmallestStep) break;
     }
   }
   std::vector<std::vector<double>> out(links.size());
