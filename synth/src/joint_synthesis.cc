@@ -217,6 +217,7 @@ constexpr std::size_t kSubsetSamples = 200;
 // 8e-4 rad, so larger steps solve every sample.
 constexpr double kPredictedMove = 1e-4;
 constexpr double kPredictedStep = 5e-4;
+constexpr double kNever = std::numeric_limits<double>::infinity();  // (predict, solve none)
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(const JointSynthesisOptions& options) {
   if (options.loss == "huber") return std::make_unique<ceres::HuberLoss>(options.loss_scale);
@@ -245,16 +246,26 @@ Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& a, int* null_count = nullpt
 
 // The Gauss–Newton step from the point `blocks` hold, on the blocks' manifolds (a step off
 // them, like a quaternion's length, is none LM can take), from the Gauss–Newton information
-// `cost` keeps of its last evaluation: δ = −(R·T)⁺·r̃, T the manifolds' tangent bases. Gives
-// the decrease of |r|² it promises (r̃'s share in the range of R·T), NaN when `cost` did not
-// last evaluate there; with `take`, also moves the blocks by it.
+// the `costs` keep of their last evaluations, stacked: δ = −(R·T)⁺·r̃, T the manifolds' tangent
+// bases. Gives the decrease of |r|² it promises (r̃'s share in the range of R·T), NaN when a
+// cost did not last evaluate there; with `take`, also moves the blocks by it.
 double GaussNewtonStep(const ceres::Problem& problem, const std::vector<double*>& blocks,
-                       const std::vector<int>& sizes, const internal::ProjectedSamplesCost& cost,
+                       const std::vector<int>& sizes,
+                       const std::vector<internal::ProjectedSamplesCost*>& costs,
                        bool take = false) {
   constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd root;
   Eigen::VectorXd residual;
-  if (!cost.LastInformationAt(blocks.data(), &root, &residual)) return kUnknown;
+  for (const internal::ProjectedSamplesCost* cost : costs) {
+    Eigen::MatrixXd own_root;
+    Eigen::VectorXd own_residual;
+    if (!cost->LastInformationAt(blocks.data(), &own_root, &own_residual)) return kUnknown;
+    root.conservativeResize(root.rows() + own_root.rows(), own_root.cols());
+    root.bottomRows(own_root.rows()) = own_root;
+    residual.conservativeResize(residual.size() + own_residual.size());
+    residual.tail(own_residual.size()) = own_residual;
+  }
+  if (costs.empty()) return kUnknown;
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   std::vector<RowMajor> bases;
   int columns = 0;
@@ -622,10 +633,10 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       // T(−o)·X·T(o) = (q, d + (0, q_v × o)), without the two products.
       const DualQuaterniond& captured = motion.relative[i];
       const Eigen::Vector3d shift = captured.real().vec().cross(o);
-      DualQuaterniond x(captured.real(),
-                        Eigen::Quaterniond(captured.dual().w(), captured.dual().x() + shift.x(),
-                                           captured.dual().y() + shift.y(),
-                                           captured.dual().z() + shift.z()));
+      DualQuaterniond x(
+          captured.real(),
+          Eigen::Quaterniond(captured.dual().w(), captured.dual().x() + shift.x(),
+                             captured.dual().y() + shift.y(), captured.dual().z() + shift.z()));
       // J(θ + 2π) = −J(θ): match the data's sign to the starting model so that each frame's
       // angles stay on the branch they start on.
       const DualQuaterniond start_model = local.displacement(&out.angles[i * dof]);
@@ -689,10 +700,34 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     std::vector<double*> projected_blocks = structure_blocks;
     if (!projected_blocks.empty()) projected_blocks.back() = used_offset;
     std::vector<internal::ProjectedSamplesCost*> projected_costs;  // (owned by `problem`)
-    if (projected) {
-      // Without a loss, all samples share one cost function that hands Ceres their combined
-      // Gauss–Newton information (ProjectedSamplesCost, compressed); a robust loss must see
-      // each sample's residual alone, so it gets a block per sample.
+    // Without a loss, samples share a cost function that hands Ceres their combined Gauss–Newton
+    // information (ProjectedSamplesCost, compressed), and it keeps that information of the point
+    // Ceres stands on, so the step from there is known without a pass.
+    const bool compressed = projected && !loss;
+    // With enough samples, every k-th (200 to 400 of them) is fitted first (below), and the fit
+    // of all has two costs, that subset and the rest, so the subset's last evaluation, where the
+    // fit of all starts, is not made again.
+    internal::ProjectedSamples subset, rest;
+    internal::ProjectedSamplesCost* subset_cost = nullptr;
+    if (compressed && projection.data.size() >= 2 * kSubsetSamples) {
+      const std::size_t stride = projection.data.size() / kSubsetSamples;
+      for (internal::ProjectedSamples* part : {&subset, &rest}) {
+        part->fixed = projection.fixed;
+        part->angles = projection.angles;
+      }
+      for (std::size_t i = 0; i < projection.data.size(); ++i) {
+        internal::ProjectedSamples& part = i % stride == 0 ? subset : rest;
+        part.data.push_back(projection.data[i]);
+        part.angle_offset.push_back(projection.angle_offset[i]);
+      }
+      for (internal::ProjectedSamples* part : {&subset, &rest}) {
+        projected_costs.push_back(
+            new internal::ProjectedSamplesCost(part, 0, part->data.size(), true));
+        problem.AddResidualBlock(projected_costs.back(), nullptr, projected_blocks);
+      }
+      subset_cost = projected_costs.front();
+    } else if (projected) {
+      // A robust loss must see each sample's residual alone, so it gets a block per sample.
       const std::size_t count = projection.data.size();
       const std::size_t run = loss ? 1 : std::max<std::size_t>(count, 1);
       for (std::size_t begin = 0; begin < count; begin += run) {
@@ -739,54 +774,39 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       return loss ? 0.0 : 8.0 * count - static_cast<double>(count) * dof - structure_parameters;
     };
     const std::vector<int> block_sizes = internal::StructureBlockSizes(type);
-    // The compressed cost keeps the Gauss–Newton information of the point Ceres stands on (its
-    // parameter blocks, kept current), so the step from there is known without a pass.
-    const bool compressed = projected && projected_costs.size() == 1 && !loss;
+    // (The compressed costs' information is of the parameter blocks, so they are kept current.)
     solver.update_state_every_iteration = compressed;
     const auto newton_step = [&](const ceres::Problem& p,
-                                 const internal::ProjectedSamplesCost& cost) {
-      return [&p, &projected_blocks, &block_sizes, &cost] {
-        return GaussNewtonStep(p, projected_blocks, block_sizes, cost);
+                                 std::vector<internal::ProjectedSamplesCost*> costs) {
+      return [&p, &projected_blocks, &block_sizes, costs] {
+        return GaussNewtonStep(p, projected_blocks, block_sizes, costs);
       };
     };
     ceres::Solver::Summary summary;
     int iterations = 0;
     double rate = std::numeric_limits<double>::quiet_NaN();
-    // The subset fit's problem and cost outlive it: the step that ends the fit of all samples
-    // is checked on the subset (below).
-    internal::ProjectedSamples subset;
-    std::unique_ptr<ceres::Problem> first;
-    const internal::ProjectedSamplesCost* subset_cost = nullptr;
-    if (compressed && projection.data.size() >= 2 * kSubsetSamples) {
-      // Most of the way on every k-th sample (200 to 400 of them): the subset's optimum is a
-      // few of the structure's σ from the optimum of all, close enough that one Gauss–Newton
-      // step over all samples, at the rate of convergence the subset's own steps measure, lands
-      // within 0.1σ (ConvergenceCallback). So every sample is solved once, with derivatives,
-      // instead of three or four times.
-      subset.fixed = projection.fixed;
-      subset.angles = projection.angles;
-      const std::size_t stride = projection.data.size() / kSubsetSamples;
-      for (std::size_t i = 0; i < projection.data.size(); i += stride) {
-        subset.data.push_back(projection.data[i]);
-        subset.angle_offset.push_back(projection.angle_offset[i]);
-      }
-      first = std::make_unique<ceres::Problem>(problem_options);
-      auto* cost = new internal::ProjectedSamplesCost(&subset, 0, subset.data.size(), true);
-      subset_cost = cost;
-      first->AddResidualBlock(cost, nullptr, projected_blocks);
-      constrain(*first);
+    if (subset_cost) {
+      // Most of the way on the subset alone: its optimum is a few of the structure's σ from the
+      // optimum of all, close enough that one Gauss–Newton step over all samples, at the rate
+      // of convergence the subset's own steps measure, lands within 0.1σ (ConvergenceCallback).
+      // So every sample is solved once, with derivatives, instead of three or four times.
+      // (The cost is `problem`'s; this problem only borrows it.)
+      ceres::Problem::Options borrowing = problem_options;
+      borrowing.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      ceres::Problem first(borrowing);
+      first.AddResidualBlock(subset_cost, nullptr, projected_blocks);
+      constrain(first);
       ceres::Solver::Options on_subset = solver;
       ConvergenceCallback subset_converged(8 * subset.data.size(), redundancy(subset.data.size()),
-                                           newton_step(*first, *cost));
+                                           newton_step(first, {subset_cost}));
       on_subset.callbacks = {&subset_converged};
-      ceres::Solve(on_subset, first.get(), &summary);
+      ceres::Solve(on_subset, &first, &summary);
       iterations += static_cast<int>(summary.iterations.size()) - 1;
       rate = subset_converged.rate();
     }
     ConvergenceCallback converged(
         8 * n, redundancy(samples.size()),
-        compressed ? newton_step(problem, *projected_costs.front()) : std::function<double()>(),
-        rate);
+        compressed ? newton_step(problem, projected_costs) : std::function<double()>(), rate);
     solver.callbacks.push_back(&converged);
     ceres::Solve(solver, &problem, &summary);
 
@@ -822,8 +842,8 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
         const bool subset_known =
             subset_cost &&
             subset_cost->LastInformationAt(projected_blocks.data(), &subset_root, &subset_residual);
-        const double promised = GaussNewtonStep(problem, projected_blocks, block_sizes,
-                                                *projected_costs.front(), /*take=*/true);
+        const double promised =
+            GaussNewtonStep(problem, projected_blocks, block_sizes, projected_costs, /*take=*/true);
         // The check Ceres would have made: the step must bring at least half the decrease
         // Gauss–Newton promised, that is, the quadratic model may be off by at most half of
         // it. If not (the rate misjudged), LM goes on from the better point, taking no
@@ -845,10 +865,12 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
           // half.
           const double predicted = (subset_residual + subset_root * change).squaredNorm();
           double actual = 0.0;
-          subset_cost->Forget();
-          solved = projected_costs.front()->PredictAnglesAt(projected_blocks.data(),
-                                                            kPredictedMove) >= 0 &&
-                   subset_cost->SolveAnglesAt(projected_blocks.data(), &actual);
+          solved = true;
+          for (const internal::ProjectedSamplesCost* cost : projected_costs) {
+            const double solve_past = cost == subset_cost ? kNever : kPredictedMove;
+            solved = solved && cost->PredictAnglesAt(projected_blocks.data(), solve_past) >= 0;
+          }
+          solved = solved && subset_cost->SolveAnglesAt(projected_blocks.data(), &actual);
           const double share = static_cast<double>(subset.data.size()) / samples.size();
           accepted = solved && std::abs(actual - predicted) <= 0.5 * promised * share;
           squares = 2 * summary.final_cost - promised;
@@ -873,7 +895,7 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
             }
           }
           ConvergenceCallback checked(8 * n, redundancy(samples.size()),
-                                      newton_step(problem, *projected_costs.front()), rate,
+                                      newton_step(problem, projected_costs), rate,
                                       /*may_take_step=*/false);
           solver.callbacks = {&checked};
           ceres::Solve(solver, &problem, &summary);
