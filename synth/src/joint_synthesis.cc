@@ -156,12 +156,13 @@ class ConvergenceCallback : public ceres::IterationCallback {
   ConvergenceCallback(std::size_t residuals, double redundancy,
                       std::function<double()> newton_step = nullptr,
                       double rate = std::numeric_limits<double>::quiet_NaN(),
-                      bool may_take_step = true)
+                      bool may_take_step = true, double next_step = 0.0)
       : floor_(0.5 * 1e-28 * residuals),
         redundancy_(redundancy),
         newton_step_(std::move(newton_step)),
         rate_(rate),
-        may_take_step_(may_take_step) {}
+        may_take_step_(may_take_step),
+        next_step_(next_step) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
     if (summary.cost <= floor_) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     if (redundancy_ <= 0) return ceres::SOLVER_CONTINUE;
@@ -179,7 +180,7 @@ class ConvergenceCallback : public ceres::IterationCallback {
     if (previous_ > 0) rate_ = std::sqrt(step / previous_);
     previous_ = step;
     if (step <= kBound) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-    if (may_take_step_ && rate_ * rate_ * step <= kBound) {
+    if (may_take_step_ && rate_ * rate_ * std::max(step, next_step_) <= kBound) {
       take_step_ = true;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
@@ -194,6 +195,7 @@ class ConvergenceCallback : public ceres::IterationCallback {
   std::function<double()> newton_step_;
   double rate_;
   bool may_take_step_;
+  double next_step_;
   double previous_ = 0.0;
   bool take_step_ = false;
 };
@@ -797,8 +799,18 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       first.AddResidualBlock(subset_cost, nullptr, projected_blocks);
       constrain(first);
       ceres::Solver::Options on_subset = solver;
+      // The fit of all then starts (δ/σ)² ≈ p·(n/m − 1) from its optimum (m of n samples, p
+      // parameters: the subset's estimate scatters about the one of all by σ²·(n/m − 1) in each),
+      // and can end in one step only if the rate handed over is known to be small enough for
+      // that step, so the subset goes on until it is. (A rate measured far from the optimum
+      // carries the quadratic term too; nearer, it drops, seen 0.047 → 0.001.)
+      const double next_step =
+          structure_parameters *
+          (static_cast<double>(samples.size()) / static_cast<double>(subset.data.size()) - 1);
       ConvergenceCallback subset_converged(8 * subset.data.size(), redundancy(subset.data.size()),
-                                           newton_step(first, {subset_cost}));
+                                           newton_step(first, {subset_cost}),
+                                           std::numeric_limits<double>::quiet_NaN(),
+                                           /*may_take_step=*/true, next_step);
       on_subset.callbacks = {&subset_converged};
       ceres::Solve(on_subset, &first, &summary);
       iterations += static_cast<int>(summary.iterations.size()) - 1;
