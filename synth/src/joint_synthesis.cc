@@ -15,6 +15,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <type_traits>
 
 #include "internal/projected_samples_cost.h"
 
@@ -405,13 +406,22 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
   constexpr std::size_t kUncertaintySamples = 100;
   const std::size_t stride = std::max<std::size_t>(1, n / kUncertaintySamples);
   const double scale = static_cast<double>(n) / static_cast<double>((n + stride - 1) / stride);
-  // Fixed sizes padded with zeros (T's 13 ambient and 12 tangent parameters, 3 angles are the
-  // most), so the per-sample products are vectorised; zero columns stay zero throughout.
+  // Fixed sizes padded with zeros (T's 12 tangent parameters, 3 angles are the most), so the
+  // per-sample products are vectorised; zero columns stay zero throughout.
   using Padded = Eigen::Matrix<double, 8, 12>;
-  Eigen::Matrix<double, 13, 12> tangent = Eigen::Matrix<double, 13, 12>::Zero();
-  tangent.topLeftCorner(ambient, p) = structure.tangent;
+  // The tangent map is mostly identity (a manifold's block aside), so J_s = J_ambient·T goes by
+  // its nonzero entries.
+  struct Entry {
+    int ambient, tangent;
+    double value;
+  };
+  std::vector<Entry> tangent;
+  for (int c = 0; c < p; ++c) {
+    for (int k = 0; k < ambient; ++k) {
+      if (structure.tangent(k, c) != 0) tangent.push_back({k, c, structure.tangent(k, c)});
+    }
+  }
   Eigen::MatrixXd j_ambient(8, ambient), j_a(8, dof);
-  Eigen::Matrix<double, 8, 13> ambient_padded = Eigen::Matrix<double, 8, 13>::Zero();
   Eigen::Matrix<double, 8, 3> a = Eigen::Matrix<double, 8, 3>::Zero();
   Eigen::Matrix<double, 12, 12> h_sum = Eigen::Matrix<double, 12, 12>::Zero();
   Eigen::Matrix<double, 12, 12> reference_sum = Eigen::Matrix<double, 12, 12>::Zero();
@@ -419,23 +429,24 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
     const SampleBlock& sample = samples[index];
     Eigen::Matrix<double, 8, 1> r;
     if (!evaluate(index, &r, &j_ambient, &j_a)) continue;
-    ambient_padded.leftCols(ambient) = j_ambient;
     a.leftCols(dof) = j_a;
-    const Padded j_s = ambient_padded.lazyProduct(tangent);
+    Padded j_s = Padded::Zero();
+    for (const Entry& e : tangent) j_s.col(e.tangent) += e.value * j_ambient.col(e.ambient);
     // Q = I − Jₐ(JₐᵀJₐ)⁻¹Jₐᵀ projects out what this sample's own angles absorb: JₛᵀQJₛ is its
     // Schur complement term JₛᵀJₛ − JₛᵀJₐ(JₐᵀJₐ)⁻¹JₐᵀJₛ. (JₐᵀJₐ is never singular: the
     // hinges' derivatives are independent whatever the motion; its padding is the identity.)
     Eigen::Matrix3d normal = a.transpose().lazyProduct(a);
     for (int k = dof; k < 3; ++k) normal(k, k) = 1.0;
     const Eigen::Matrix3d normal_inverse = normal.inverse();
-    auto project = [&](const Padded& m) -> Padded {
-      return m - a.lazyProduct(normal_inverse.lazyProduct(a.transpose().lazyProduct(m)));
+    auto project = [&](const auto& m) {
+      using Columns = std::decay_t<decltype(m)>;
+      return Columns(m - a.lazyProduct(normal_inverse.lazyProduct(a.transpose().lazyProduct(m))));
     };
     // The residual at the sample's optimal angles, to first order: Q·r. The angles may be a
     // first-order prediction (kPredictedMove), ~1e-6 rad off; an S joint's angles absorb nearly
     // all rotation, so its real part's |r|², which the rotation noise is estimated from, is
     // small enough (~1e-10 a sample) that such an error would move that estimate by ~1 %.
-    r -= a * (normal_inverse * (a.transpose() * r));
+    r = project(r);
     // A robust loss weighs each sample by ρ'(s) (the Gauss–Newton approximation Ceres uses).
     double weight = scale;
     const double squares = r.squaredNorm();
@@ -445,11 +456,15 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
       weight = scale * rho[1];
     }
     weighted_squares += weight * squares;
+    // JₛᵀQJₛ = (QJₛ)ᵀ(QJₛ), Q being a projector: its lower triangle over the p columns used.
     const Padded q_js = project(j_s);
-    h_sum.noalias() += weight * j_s.transpose().lazyProduct(q_js);
+    for (int c = 0; c < p; ++c) {
+      for (int d = c; d < p; ++d) h_sum(d, c) += weight * q_js.col(d).dot(q_js.col(c));
+    }
     const Eigen::Matrix<double, 8, 12> qg =
         project(ReferenceSensitivity(sample.data, p_parent, p_child, dual_weight));
-    reference_sum.noalias() += weight * j_s.transpose().lazyProduct(qg);
+    for (int c = 0; c < p; ++c)
+      reference_sum.row(c) += weight * q_js.col(c).transpose().lazyProduct(qg);
     for (int part = 0; part < 2; ++part) {
       const Eigen::Matrix<double, 4, 12> rows = qg.middleRows<4>(4 * part);
       moments(part, 0) +=
@@ -459,7 +474,7 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
       observed[part] += weight * r.segment<4>(4 * part).squaredNorm();
     }
   }
-  h = h_sum.topLeftCorner(p, p);
+  h = h_sum.topLeftCorner(p, p).selfadjointView<Eigen::Lower>();
   reference = reference_sum.topRows(p);
   const double variance = (all_squares >= 0 ? all_squares : weighted_squares) / redundancy;
   if (structure.nuisance > 0) {
