@@ -271,7 +271,7 @@ JointEstimate EstimateJoint(const std::string& name, JointType type, const Joint
   const std::vector<DualQuaterniond>& relative = spread.empty() ? motion.relative : spread;
   switch (type) {
     case JointType::kSpherical:
-      estimate.joint.axes = ChooseSphericalTriad(relative, &estimate.gimbal_margin_rad);
+      estimate.joint.axes = ChooseSphericalTriad(relative);
       break;
     case JointType::kUniversal: {
       const auto axes = EstimateUniversalAxes(relative);
@@ -298,12 +298,14 @@ JointEstimate EstimateJoint(const std::string& name, JointType type, const Joint
       a += 2 * kPi * std::round((previous - a) / (2 * kPi));
     }
   }
-  if (type == JointType::kSpherical && !spread.empty()) {
-    // The triad was chosen on the spread samples; how close to gimbal lock it comes is every
-    // sample's to say (90° less the largest middle angle).
+  if (type == JointType::kSpherical) {
+    // How close the triad comes to gimbal lock is every sample's to say, not only those it was
+    // chosen on (a subset, or ChooseSphericalTriad's own stride past 4,000): 90° less the
+    // largest middle angle, which the decomposition gives in [−90°, 90°] (the continuity above
+    // can add 2π only at a tie of ±90°, hence the remainder).
     double largest = 0.0;
     for (std::size_t i = 1; i < estimate.angles.size(); i += 3) {
-      largest = std::max(largest, std::abs(estimate.angles[i]));
+      largest = std::max(largest, std::abs(std::remainder(estimate.angles[i], 2 * kPi)));
     }
     estimate.gimbal_margin_rad = kPi / 2 - largest;
   }

@@ -94,6 +94,42 @@ TEST(JointEstimate, AStructureFromFewerSamplesStillGivesEverySamplesAnglesAndIts
   }
 }
 
+// Past 8,000 samples ChooseSphericalTriad looks at every other one; the margin reported must
+// still be every sample's. Among small turns, one of 75° about the chosen triad's middle axis at
+// an odd sample (which that stride skips) is the largest middle angle, so a margin of the strided
+// samples alone would miss it.
+TEST(JointEstimate, AnSJointsGimbalMarginIsEverySamplesPastTheTriadsStride) {
+  const Eigen::Vector3d centre(0.1, -0.05, 0.2);
+  const auto about_centre = [&](const Eigen::Vector3d& turn) {
+    const Eigen::Quaterniond r(Eigen::AngleAxisd(turn.norm(), turn.normalized()));
+    return DualQuaterniond::FromRotationTranslation(r, centre - r * centre);
+  };
+  JointMotion motion;
+  for (int i = 0; i < 8001; ++i) {
+    const double t = 0.01 * i;  // small turns about all three axes, ≤ 20°
+    motion.relative.push_back(about_centre(Eigen::Vector3d(
+        0.35 * std::sin(t), 0.3 * std::sin(1.7 * t + 1), 0.3 * std::cos(0.9 * t) + 0.05)));
+    motion.frames.push_back(i);
+  }
+  constexpr std::size_t kSkipped = 4001;
+  const Eigen::Vector3d middle_axis =
+      EstimateJoint("hip", JointType::kSpherical, motion).joint.axes[1];
+  motion.relative[kSkipped] = about_centre(middle_axis * (75 * M_PI / 180));
+  const JointEstimate e = EstimateJoint("hip", JointType::kSpherical, motion);
+  // The triad did not see that sample (it is the same), yet the margin must.
+  ASSERT_LE(AxisAngle(e.joint.axes[1], middle_axis), 1e-12);
+  double largest = 0.0, largest_seen = 0.0;
+  for (std::size_t i = 0; i < motion.relative.size(); ++i) {
+    const double middle = std::abs(std::remainder(e.angles[3 * i + 1], 2 * M_PI));
+    largest = std::max(largest, middle);
+    if (i != kSkipped) largest_seen = std::max(largest_seen, middle);
+  }
+  EXPECT_NEAR(largest, 75 * M_PI / 180, 1e-9);  // exact decomposition of a pure middle turn
+  ASSERT_GT(largest, largest_seen + 0.5);
+  // The margin is computed from those same angles: rounding only.
+  EXPECT_NEAR(e.gimbal_margin_rad, M_PI / 2 - largest, 1e-12);
+}
+
 TEST(JointEstimate, AnglesAreContinuous) {
   PerformerOptions options;
   options.motion = PerformerMotion::kDance;
