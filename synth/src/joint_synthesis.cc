@@ -859,10 +859,7 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       double squares = 0.0;
       bool solved = false;
       if (converged.take_step()) {
-        std::vector<double> before;
-        for (std::size_t b = 0; b < projected_blocks.size(); ++b) {
-          before.insert(before.end(), projected_blocks[b], projected_blocks[b] + block_sizes[b]);
-        }
+        const std::vector<double> before = internal::Flatten(projected_blocks.data(), block_sizes);
         // The subset's Gauss–Newton information where the step starts, if it is there.
         Eigen::MatrixXd subset_root;
         Eigen::VectorXd subset_residual;
@@ -877,12 +874,10 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
         // unchecked step.
         bool accepted = false;
         // How far the step moved the structure, parameter by parameter (m or rad).
-        Eigen::VectorXd change(static_cast<Eigen::Index>(before.size()));
-        for (std::size_t b = 0, k = 0; b < projected_blocks.size(); ++b) {
-          for (int c = 0; c < block_sizes[b]; ++c, ++k) {
-            change[k] = projected_blocks[b][c] - before[k];
-          }
-        }
+        const std::vector<double> after = internal::Flatten(projected_blocks.data(), block_sizes);
+        const Eigen::VectorXd change =
+            Eigen::Map<const Eigen::VectorXd>(after.data(), after.size()) -
+            Eigen::Map<const Eigen::VectorXd>(before.data(), before.size());
         const bool predict =
             subset_known && promised >= 0 && change.lpNorm<Eigen::Infinity>() <= kPredictedStep;
         if (predict) {
@@ -916,10 +911,7 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
           // Back to where the step started unless the step is known to have lowered the cost
           // (the subset's check cannot say: the step is meant to raise the subset's own).
           if (predict || !solved || squares > 2 * summary.final_cost) {
-            for (std::size_t b = 0, k = 0; b < projected_blocks.size(); k += block_sizes[b], ++b) {
-              std::copy(before.begin() + k, before.begin() + k + block_sizes[b],
-                        projected_blocks[b]);
-            }
+            internal::Unflatten(before, block_sizes, projected_blocks.data());
           }
           ConvergenceCallback checked(8 * n, redundancy(samples.size()),
                                       newton_step(problem, projected_costs), rate,

@@ -143,17 +143,20 @@ ProjectedSamplesCost::ProjectedSamplesCost(ProjectedSamples* samples, std::size_
   set_num_residuals(compressed ? used_ + 1 : static_cast<int>(8 * (end - begin)));
 }
 
-namespace {
-
-std::vector<double> Flatten(double const* const* parameters, const std::vector<int>& sizes) {
+std::vector<double> Flatten(double const* const* blocks, const std::vector<int>& sizes) {
   std::vector<double> flat;
   for (std::size_t b = 0; b < sizes.size(); ++b) {
-    flat.insert(flat.end(), parameters[b], parameters[b] + sizes[b]);
+    flat.insert(flat.end(), blocks[b], blocks[b] + sizes[b]);
   }
   return flat;
 }
 
-}  // namespace
+void Unflatten(const std::vector<double>& flat, const std::vector<int>& sizes,
+               double* const* blocks) {
+  for (std::size_t b = 0, first = 0; b < sizes.size(); first += sizes[b], ++b) {
+    std::copy(flat.begin() + first, flat.begin() + first + sizes[b], blocks[b]);
+  }
+}
 
 bool ProjectedSamplesCost::EvaluateSamples(const std::vector<double>& now, double* residuals,
                                            double* jacobian, double* squares_out) const {

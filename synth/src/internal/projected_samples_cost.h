@@ -36,6 +36,11 @@ std::vector<int> StructureBlockSizes(JointType type);
 /// Which of JointParameters::offset's six the offset block holds, in order.
 std::vector<int> OffsetParameters(JointType type);
 
+/// The blocks' values one after another, and back.
+std::vector<double> Flatten(double const* const* blocks, const std::vector<int>& sizes);
+void Unflatten(const std::vector<double>& flat, const std::vector<int>& sizes,
+               double* const* blocks);
+
 /// Points `parameters` at Ceres' blocks (in StructureBlockSizes order) and copies the offset.
 void BindParameters(const double* const* blocks, JointParameters* parameters);
 
