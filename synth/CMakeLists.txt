@@ -38,6 +38,7 @@ humsynth_add_library(synth
     src/performer.cc
     src/performer_files.cc
     src/projected_samples_cost.cc
+    src/sample_block_cost.cc
     src/segment_fit.cc
     src/segments_csv_reader.cc
     src/skeleton.cc

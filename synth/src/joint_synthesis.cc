@@ -18,21 +18,12 @@
 #include <type_traits>
 
 #include "internal/projected_samples_cost.h"
+#include "internal/sample_block_cost.h"
 
 namespace humsynth::synth {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// The paper's residual for one sample: the 8 coefficients of J(θ) − X, with the dual part
-// multiplied by `dual_weight` (1 for the paper's metric).
-template <typename T>
-void WriteResidual(const DualQuaternion<T>& model, const Eigen::Matrix<double, 8, 1>& data,
-                   double dual_weight, T* r) {
-  const Eigen::Matrix<T, 8, 1> m = model.vector8();
-  for (int k = 0; k < 4; ++k) r[k] = m[k] - T(data[k]);
-  for (int k = 4; k < 8; ++k) r[k] = (m[k] - T(data[k])) * T(dual_weight);
-}
 
 template <typename T>
 Vector3<T> Cast(const Eigen::Vector3d& v) {
@@ -82,62 +73,6 @@ ceres::Manifold* OffsetManifold(JointType type) {
       return new ceres::SubsetManifold(6, {0, 1, 2});
   }
 }
-
-// S: structure is the centre (3); the triad is the fixed choice of ChooseSphericalTriad.
-struct SphericalResidual {
-  Eigen::Matrix<double, 8, 1> data;
-  std::array<Eigen::Vector3d, 3> axes;
-  double dual_weight;
-
-  template <typename T>
-  bool operator()(const T* c, const T* k, const T* theta, T* r) const {
-    const Vector3<T> centre(c[0], c[1], c[2]);
-    WriteResidual(SphericalDisplacement(centre, Cast<T>(axes[0]), Cast<T>(axes[1]),
-                                        Cast<T>(axes[2]), theta[0], theta[1], theta[2]) *
-                      Offset(Vector3<T>::Zero().eval(), k),
-                  data, dual_weight, r);
-    return true;
-  }
-};
-
-// T: structure is the centre (3) and a unit quaternion (w, x, y, z) turning the initial axes;
-// g1 ⟂ g2 holds by construction.
-struct UniversalResidual {
-  Eigen::Matrix<double, 8, 1> data;
-  std::array<Eigen::Vector3d, 2> axes;
-  double dual_weight;
-
-  template <typename T>
-  bool operator()(const T* c, const T* q, const T* k, const T* theta, T* r) const {
-    const Vector3<T> centre(c[0], c[1], c[2]);
-    Vector3<T> g1, g2;
-    const Vector3<T> a1 = Cast<T>(axes[0]), a2 = Cast<T>(axes[1]);
-    ceres::UnitQuaternionRotatePoint(q, a1.data(), g1.data());
-    ceres::UnitQuaternionRotatePoint(q, a2.data(), g2.data());
-    const Vector3<T> omega = OffsetRotation(JointType::kUniversal, k, g1, g2, {});
-    WriteResidual(UniversalDisplacement(centre, g1, g2, theta[0], theta[1]) * Offset(omega, k),
-                  data, dual_weight, r);
-    return true;
-  }
-};
-
-// R: structure is the axis line, a point and a unit direction (Ceres' LineManifold moves the
-// point only across the line, so the unobservable slide along it is no unknown at all).
-struct RevoluteResidual {
-  Eigen::Matrix<double, 8, 1> data;
-  double dual_weight;
-  std::array<Eigen::Vector3d, 2> across;  ///< the offset's turn basis (OffsetRotation)
-
-  template <typename T>
-  bool operator()(const T* line, const T* k, const T* theta, T* r) const {
-    const Vector3<T> point(line[0], line[1], line[2]);
-    const Vector3<T> direction(line[3], line[4], line[5]);
-    const Vector3<T> omega = OffsetRotation(JointType::kRevolute, k, direction, direction, across);
-    WriteResidual(RevoluteDisplacement(point, direction, theta[0]) * Offset(omega, k), data,
-                  dual_weight, r);
-    return true;
-  }
-};
 
 // Two ends Ceres' relative tolerances do not know of.
 // - Exact data (BVH joints, noise-free tests) keep iterating on rounding noise: stop once the mean
@@ -644,6 +579,23 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       projection.fixed.axes[k] = initial.joint.axes[k];
     }
     projection.angles = out.angles.data();
+    // The structure's parameter blocks (the offset with all six parameters).
+    std::vector<double*> structure_blocks;
+    switch (type) {
+      case JointType::kSpherical:
+        structure_blocks = {centre.data(), offset};
+        break;
+      case JointType::kUniversal:
+        structure_blocks = {centre.data(), rotation, offset};
+        break;
+      case JointType::kRevolute:
+        structure_blocks = {line, offset};
+        break;
+      case JointType::kRigid:
+        break;
+    }
+    // (--solver blocks) Every sample's cost shares the structure's preparation.
+    const auto shared_structure = std::make_shared<internal::SharedStructure>(projection.fixed);
     std::vector<SampleBlock> samples;
     samples.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -668,47 +620,10 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
         projection.angle_offset.push_back(i * dof);
         continue;
       }
-      switch (type) {
-        case JointType::kSpherical: {
-          auto* cost =
-              new ceres::AutoDiffCostFunction<SphericalResidual, 8, 3, 6, 3>(new SphericalResidual{
-                  x.vector8(),
-                  {initial.joint.axes[0], initial.joint.axes[1], initial.joint.axes[2]},
-                  dual_weight});
-          problem.AddResidualBlock(cost, loss.get(), centre.data(), offset, theta);
-          break;
-        }
-        case JointType::kUniversal: {
-          auto* cost = new ceres::AutoDiffCostFunction<UniversalResidual, 8, 3, 4, 6, 2>(
-              new UniversalResidual{
-                  x.vector8(), {initial.joint.axes[0], initial.joint.axes[1]}, dual_weight});
-          problem.AddResidualBlock(cost, loss.get(), centre.data(), rotation, offset, theta);
-          break;
-        }
-        case JointType::kRevolute: {
-          auto* cost = new ceres::AutoDiffCostFunction<RevoluteResidual, 8, 6, 6, 1>(
-              new RevoluteResidual{x.vector8(), dual_weight, across});
-          problem.AddResidualBlock(cost, loss.get(), line, offset, theta);
-          break;
-        }
-        case JointType::kRigid:
-          break;
-      }
-    }
-    // The structure's parameter blocks (the offset with all six parameters).
-    std::vector<double*> structure_blocks;
-    switch (type) {
-      case JointType::kSpherical:
-        structure_blocks = {centre.data(), offset};
-        break;
-      case JointType::kUniversal:
-        structure_blocks = {centre.data(), rotation, offset};
-        break;
-      case JointType::kRevolute:
-        structure_blocks = {line, offset};
-        break;
-      case JointType::kRigid:
-        break;
+      std::vector<double*> blocks = structure_blocks;
+      blocks.push_back(theta);
+      problem.AddResidualBlock(new internal::SampleBlockCost(shared_structure, x.vector8()),
+                               loss.get(), blocks);
     }
     // The projected problem's blocks, in internal::StructureBlockSizes order: the offset holds
     // only the parameters it uses, so it needs no manifold (whose Jacobian Ceres would multiply

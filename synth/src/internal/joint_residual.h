@@ -2,10 +2,12 @@
 
 // One sample's residual of a joint's design equation, r = W·(J(θ)·K − X), with its derivatives
 // in closed form: in the angles (for the per-sample inverse kinematics) and in the structure's
-// ambient parameters (for Levenberg–Marquardt on the structure). The same function as the
-// autodiffed residual functors of joint_synthesis.cc, parameter for parameter, so the two
-// solvers there fit one model; written out by hand because the hand-written derivatives cost a
-// small fraction of a Jet evaluation, and this is the synthesis' innermost loop.
+// ambient parameters (for Levenberg–Marquardt on the structure). Both solvers of
+// joint_synthesis.cc run on it (the block-shaped one through sample_block_cost.h), so they fit
+// one model; written out by hand because the hand-written derivatives cost a small fraction of
+// a Jet evaluation (the block solver took 1.4× as long with automatic differentiation), and
+// this is the synthesis' innermost loop. Tested against the public joint model and against
+// central differences (tests/synth/joint_residual_test.cc).
 
 #include <humsynth/synth/joint_models.h>
 
