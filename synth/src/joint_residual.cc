@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 namespace humsynth::synth::internal {
 namespace {
@@ -269,22 +270,29 @@ void EvaluateAll(const PreparedJoint& p, const ResidualVector& data, const doubl
   if (d_structure) StructureDerivative<Dof>(p, b, d_structure);
 }
 
+// f(std::integral_constant<int, dof>) for the type's number of angles, so the per-sample code
+// has fixed sizes.
+template <typename F>
+decltype(auto) WithDof(JointType type, F&& f) {
+  switch (type) {
+    case JointType::kSpherical:
+      return f(std::integral_constant<int, 3>());
+    case JointType::kUniversal:
+      return f(std::integral_constant<int, 2>());
+    case JointType::kRevolute:
+      return f(std::integral_constant<int, 1>());
+    case JointType::kRigid:
+      break;
+  }
+  return f(std::integral_constant<int, 0>());
+}
+
 }  // namespace
 
 void EvaluateJointResidual(const PreparedJoint& p, const ResidualVector& data, const double* theta,
                            ResidualVector* r, AngleJacobian* d_theta,
                            StructureJacobian* d_structure) {
-  switch (p.type) {
-    case JointType::kSpherical:
-      return EvaluateAll<3>(p, data, theta, r, d_theta, d_structure);
-    case JointType::kUniversal:
-      return EvaluateAll<2>(p, data, theta, r, d_theta, d_structure);
-    case JointType::kRevolute:
-      return EvaluateAll<1>(p, data, theta, r, d_theta, d_structure);
-    case JointType::kRigid:
-      break;
-  }
-  EvaluateAll<0>(p, data, theta, r, d_theta, d_structure);
+  WithDof(p.type, [&](auto dof) { EvaluateAll<dof()>(p, data, theta, r, d_theta, d_structure); });
 }
 
 namespace {
@@ -364,18 +372,14 @@ bool Solve(const PreparedJoint& parameters, const ResidualVector& data, double* 
 bool SolveSampleAngles(const PreparedJoint& parameters, const ResidualVector& data, double* theta,
                        ResidualVector* r_out, AngleJacobian* d_theta,
                        StructureJacobian* d_structure) {
-  switch (parameters.type) {
-    case JointType::kSpherical:
-      return Solve<3>(parameters, data, theta, r_out, d_theta, d_structure);
-    case JointType::kUniversal:
-      return Solve<2>(parameters, data, theta, r_out, d_theta, d_structure);
-    case JointType::kRevolute:
-      return Solve<1>(parameters, data, theta, r_out, d_theta, d_structure);
-    case JointType::kRigid:
-      break;
-  }
-  if (r_out) EvaluateJointResidual(parameters, data, theta, r_out, d_theta, d_structure);
-  return true;
+  return WithDof(parameters.type, [&](auto dof) {
+    if constexpr (dof() == 0) {
+      if (r_out) EvaluateAll<0>(parameters, data, theta, r_out, d_theta, d_structure);
+      return true;
+    } else {
+      return Solve<dof()>(parameters, data, theta, r_out, d_theta, d_structure);
+    }
+  });
 }
 
 }  // namespace humsynth::synth::internal
