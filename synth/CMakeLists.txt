@@ -17,6 +17,7 @@ humsynth_add_library(synth
     src/asf_amc.cc
     src/atomic_file.cc
     src/body_model.cc
+    src/convergence_callback.cc
     src/bvh.cc
     src/c3d_reader.cc
     src/c3d_writer.cc

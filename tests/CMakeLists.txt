@@ -11,6 +11,7 @@ humsynth_add_test(synth_test
     synth/autodiff_test.cc
     synth/bvh_test.cc
     synth/c3d_test.cc
+    synth/convergence_callback_test.cc
     synth/dual_quaternion_test.cc
     synth/error_metric_test.cc
     synth/heap_test.cc
@@ -31,7 +32,8 @@ humsynth_add_test(synth_test
     synth/trajectory_reader_test.cc
     synth/trc_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)
-# joint_residual_test is a white-box test of the synthesis' innermost kernel (synth/src/internal).
+# joint_residual_test and convergence_callback_test are white-box tests of the synthesis' internals
+# (synth/src/internal).
 target_include_directories(synth_test PRIVATE ${PROJECT_SOURCE_DIR}/synth/src)
 
 humsynth_add_test(mjcf_export_test

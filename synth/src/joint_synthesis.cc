@@ -17,11 +17,14 @@
 #include <memory>
 #include <type_traits>
 
+#include "internal/convergence_callback.h"
 #include "internal/projected_samples_cost.h"
 #include "internal/sample_block_cost.h"
 
 namespace humsynth::synth {
 namespace {
+
+using internal::ConvergenceCallback;
 
 using Clock = std::chrono::steady_clock;
 
@@ -73,68 +76,6 @@ ceres::Manifold* OffsetManifold(JointType type) {
       return new ceres::SubsetManifold(6, {0, 1, 2});
   }
 }
-
-// Two ends Ceres' relative tolerances do not know of.
-// - Exact data (BVH joints, noise-free tests) keep iterating on rounding noise: stop once the mean
-//   squared residual per coefficient is at double rounding level (1e-28, i.e. residuals of
-//   ~1e-14).
-// - Noisy data: the structure's own σ is the yardstick (residual variance 2c/ν, ν the
-//   redundancy). A step δ that lowers the cost by Δc = ½δᵀHδ is (δ/σ)² = Δc·ν/c long in σ.
-//   Stop once the step just accepted, or the Gauss–Newton step from the current point (when
-//   the solver can say it without another pass: `newton_step`, the |r|² it would remove), is
-//   under 0.1σ. The first leaves ~1e-3σ to go, Gauss–Newton being linear at a rate ρ of the
-//   residuals' size (≲1e-2 here); the second ~0.1σ, a 1 % rise of the error variance.
-//   And once ρ is known, measured as the ratio of two successive Gauss–Newton steps (or handed
-//   over from a fit of a subset of the samples), a step with ρ·δ under 0.1σ is one to take
-//   without Ceres checking it by another pass: `take_step()` says so.
-class ConvergenceCallback : public ceres::IterationCallback {
- public:
-  ConvergenceCallback(std::size_t residuals, double redundancy,
-                      std::function<double()> newton_step = nullptr,
-                      double rate = std::numeric_limits<double>::quiet_NaN(),
-                      bool may_take_step = true, double next_step = 0.0)
-      : floor_(0.5 * 1e-28 * residuals),
-        redundancy_(redundancy),
-        newton_step_(std::move(newton_step)),
-        rate_(rate),
-        may_take_step_(may_take_step),
-        next_step_(next_step) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
-    if (summary.cost <= floor_) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-    if (redundancy_ <= 0) return ceres::SOLVER_CONTINUE;
-    constexpr double kStepInSigma = 0.1;
-    constexpr double kBound = kStepInSigma * kStepInSigma;
-    if (summary.iteration > 0 && summary.step_is_successful &&
-        summary.cost_change * redundancy_ <= kBound * summary.cost) {
-      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-    }
-    if (!newton_step_ || (summary.iteration > 0 && !summary.step_is_successful)) {
-      return ceres::SOLVER_CONTINUE;
-    }
-    const double step = newton_step_() * redundancy_ / (2 * summary.cost);  // (δ/σ)²
-    if (!(step >= 0)) return ceres::SOLVER_CONTINUE;
-    if (previous_ > 0) rate_ = std::sqrt(step / previous_);
-    previous_ = step;
-    if (step <= kBound) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-    if (may_take_step_ && rate_ * rate_ * std::max(step, next_step_) <= kBound) {
-      take_step_ = true;
-      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-    }
-    return ceres::SOLVER_CONTINUE;
-  }
-  bool take_step() const { return take_step_; }
-  double rate() const { return rate_; }
-
- private:
-  double floor_;
-  double redundancy_;
-  std::function<double()> newton_step_;
-  double rate_;
-  bool may_take_step_;
-  double next_step_;
-  double previous_ = 0.0;
-  bool take_step_ = false;
-};
 
 // Eigenvalues below this fraction of the largest are numerically null: a symmetric JᵀJ summed over
 // thousands of samples carries rounding of about machine epsilon times its largest eigenvalue, so
