@@ -339,8 +339,9 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
     }
     const Eigen::Matrix<double, 8, 12> qg =
         project(ReferenceSensitivity(sample.data, p_parent, p_child, dual_weight));
-    for (int c = 0; c < p; ++c)
+    for (int c = 0; c < p; ++c) {
       reference_sum.row(c) += weight * q_js.col(c).transpose().lazyProduct(qg);
+    }
     for (int part = 0; part < 2; ++part) {
       const Eigen::Matrix<double, 4, 12> rows = qg.middleRows<4>(4 * part);
       moments(part, 0) +=
