@@ -204,11 +204,6 @@ struct SampleBlock {
   DualQuaterniond data;
 };
 
-// A sample's residual r, its derivative in the structure's ambient parameters (8 × ambient, in
-// StructureBlocks order) and in its own angles (8 × dof), at the solution; false if it fails.
-using SampleEvaluator = std::function<bool(std::size_t sample, Eigen::Matrix<double, 8, 1>* r,
-                                           Eigen::MatrixXd* j_ambient, Eigen::MatrixXd* j_a)>;
-
 // How a small world-frame displacement of the parent's or child's reference pose changes a
 // sample's data: X' = E_p*·X·E_c (a reference pose error right-multiplies every P_s^i). Columns:
 // parent rotation about its segment origin (3), parent translation (3), the same for the child;
@@ -239,19 +234,19 @@ Eigen::Matrix<double, 8, 12> ReferenceSensitivity(const DualQuaterniond& x,
   return g;
 }
 
-// The structure's ambient parameter blocks and how a tangent step moves them.
+// How a tangent step moves the structure's ambient parameters (those of StructureJacobian).
 struct StructureBlocks {
-  std::vector<double*> blocks;  ///< ambient parameter blocks before the sample's angles
-  std::vector<int> sizes;
   Eigen::MatrixXd tangent;  ///< ambient × tangent: d(ambient)/d(step) at the solution
   int nuisance = 0;         ///< trailing tangent parameters to eliminate (the child's offset)
 };
 
 // The covariance of the structure's tangent step with the angles eliminated (JointUncertainty).
-// `all_squares`: Σ|r|² over every sample at the solution, or negative if not known.
+// `at_solution`: the structure both solvers' residuals run on, prepared at the solution (its
+// derivative columns are the ambient parameters in StructureBlocks order). `all_squares`: Σ|r|²
+// over every sample at the solution, or negative if not known.
 JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& structure,
                                     const std::vector<SampleBlock>& samples,
-                                    const SampleEvaluator& evaluate,
+                                    const internal::PreparedJoint& at_solution,
                                     const ceres::LossFunction* loss,
                                     const std::array<Eigen::Vector3d, 2>& axes_world,
                                     const Eigen::Vector3d& p_parent, const Eigen::Vector3d& p_child,
@@ -297,15 +292,17 @@ JointUncertainty MeasureUncertainty(JointType type, const StructureBlocks& struc
       if (structure.tangent(k, c) != 0) tangent.push_back({k, c, structure.tangent(k, c)});
     }
   }
-  Eigen::MatrixXd j_ambient(8, ambient), j_a(8, dof);
   Eigen::Matrix<double, 8, 3> a = Eigen::Matrix<double, 8, 3>::Zero();
   Eigen::Matrix<double, 12, 12> h_sum = Eigen::Matrix<double, 12, 12>::Zero();
   Eigen::Matrix<double, 12, 12> reference_sum = Eigen::Matrix<double, 12, 12>::Zero();
   for (std::size_t index = 0; index < n; index += stride) {
     const SampleBlock& sample = samples[index];
-    Eigen::Matrix<double, 8, 1> r;
-    if (!evaluate(index, &r, &j_ambient, &j_a)) continue;
-    a.leftCols(dof) = j_a;
+    internal::ResidualVector r;
+    internal::AngleJacobian j_a;
+    internal::StructureJacobian j_ambient;
+    internal::EvaluateJointResidual(at_solution, sample.data.vector8(), sample.theta, &r, &j_a,
+                                    &j_ambient);
+    a.leftCols(dof) = j_a.leftCols(dof);
     Padded j_s = Padded::Zero();
     for (const Entry& e : tangent) j_s.col(e.tangent) += e.value * j_ambient.col(e.ambient);
     // Q = I − Jₐ(JₐᵀJₐ)⁻¹Jₐᵀ projects out what this sample's own angles absorb: JₛᵀQJₛ is its
@@ -536,7 +533,8 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
       case JointType::kRigid:
         break;
     }
-    // (--solver blocks) Every sample's cost shares the structure's preparation.
+    // Every sample's cost of --solver blocks, and the uncertainty at the solution, share the
+    // structure's preparation.
     const auto shared_structure = std::make_shared<internal::SharedStructure>(projection.fixed);
     std::vector<SampleBlock> samples;
     samples.reserve(n);
@@ -847,14 +845,10 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     StructureBlocks structure;
     switch (type) {
       case JointType::kSpherical:
-        structure.blocks = {centre.data()};
-        structure.sizes = {3};
         structure.tangent = Eigen::Matrix3d::Identity();
         break;
       case JointType::kUniversal: {
         // q ← exp(ω/2)·q for a world rotation vector ω: dq/dω = ½·(−q_vᵀ; q_w·I − [q_v]×).
-        structure.blocks = {centre.data(), rotation};
-        structure.sizes = {3, 4};
         structure.tangent = Eigen::MatrixXd::Zero(7, 6);
         structure.tangent.topLeftCorner(3, 3).setIdentity();
         const Eigen::Vector3d q_v(rotation[1], rotation[2], rotation[3]);
@@ -868,8 +862,6 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
         // perpendicular to it (the slide along the axis, a pure gauge, is no parameter).
         const Eigen::Vector3d d = Eigen::Vector3d(line[3], line[4], line[5]).normalized();
         const Eigen::Vector3d a = d.unitOrthogonal(), b = d.cross(a);
-        structure.blocks = {line};
-        structure.sizes = {6};
         structure.tangent = Eigen::MatrixXd::Zero(6, 4);
         structure.tangent.block(0, 0, 3, 1) = a;
         structure.tangent.block(0, 1, 3, 1) = b;
@@ -881,8 +873,6 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
         break;
     }
     // The offset's ambient parameters are its tangent ones; MeasureUncertainty eliminates them.
-    structure.blocks.push_back(offset);
-    structure.sizes.push_back(6);
     const Eigen::MatrixXd own = structure.tangent;
     structure.tangent = Eigen::MatrixXd::Zero(own.rows() + 6, own.cols() + 6);
     structure.tangent.topLeftCorner(own.rows(), own.cols()) = own;
@@ -896,45 +886,9 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     for (std::size_t k = 0; k < 2 && k < out.joint.axes.size(); ++k) {
       axes_world[k] = out.joint.axes[k];
     }
-    // The blocks' own cost functions, or the closed-form derivatives, at the solution.
-    std::vector<ceres::ResidualBlockId> residual_blocks;
-    problem.GetResidualBlocks(&residual_blocks);
-    // The structure's share of the residual, worked out once for every sample measured.
-    const internal::PreparedJoint prepared =
-        projected ? internal::PrepareJoint(at_solution) : internal::PreparedJoint{};
-    const SampleEvaluator evaluate = [&](std::size_t index, Eigen::Matrix<double, 8, 1>* r,
-                                         Eigen::MatrixXd* j_ambient, Eigen::MatrixXd* j_a) {
-      const SampleBlock& sample = samples[index];
-      if (projected) {
-        internal::ResidualVector residual;
-        internal::AngleJacobian d_theta;
-        internal::StructureJacobian d_structure;
-        internal::EvaluateJointResidual(prepared, sample.data.vector8(), sample.theta, &residual,
-                                        &d_theta, &d_structure);
-        *r = residual;
-        *j_ambient = d_structure.leftCols(j_ambient->cols());
-        *j_a = d_theta.leftCols(j_a->cols());
-        return true;
-      }
-      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-      const std::vector<int>& sizes = structure.sizes;
-      std::vector<RowMajor> storage;
-      std::vector<double*> jacobians;
-      std::vector<const double*> parameters(structure_blocks.begin(), structure_blocks.end());
-      parameters.push_back(sample.theta);
-      for (int size : sizes) storage.emplace_back(8, size);
-      storage.emplace_back(8, dof);
-      for (RowMajor& m : storage) jacobians.push_back(m.data());
-      const ceres::CostFunction* cost =
-          problem.GetCostFunctionForResidualBlock(residual_blocks[index]);
-      if (!cost->Evaluate(parameters.data(), r->data(), jacobians.data())) return false;
-      for (std::size_t b = 0, column = 0; b < sizes.size(); column += sizes[b], ++b) {
-        j_ambient->middleCols(column, sizes[b]) = storage[b];
-      }
-      *j_a = storage.back();
-      return true;
-    };
-    out.uncertainty = MeasureUncertainty(type, structure, samples, evaluate, loss.get(), axes_world,
+    // Both solvers' residual at the solution (the offset block holds the solution for both).
+    const internal::PreparedJoint solution = shared_structure->At(structure_blocks.data());
+    out.uncertainty = MeasureUncertainty(type, structure, samples, solution, loss.get(), axes_world,
                                          motion.parent_origin - o, motion.child_origin - o,
                                          dual_weight, loss ? -1.0 : 2 * out.report.final_cost);
   }
