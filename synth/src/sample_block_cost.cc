@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "internal/projected_samples_cost.h"
+
 namespace humsynth::synth::internal {
 
 SharedStructure::SharedStructure(const JointParameters& fixed) : fixed_(fixed) {
@@ -14,17 +16,19 @@ SharedStructure::SharedStructure(const JointParameters& fixed) : fixed_(fixed) {
 }
 
 const PreparedJoint& SharedStructure::At(double const* const* blocks) const {
-  std::vector<double> now;
-  for (std::size_t b = 0; b < sizes_.size(); ++b) {
-    now.insert(now.end(), blocks[b], blocks[b] + sizes_[b]);
+  // Compared in place: this runs once per sample and evaluation, and the blocks change only
+  // between evaluations.
+  bool same = !last_.empty();
+  for (std::size_t b = 0, first = 0; same && b < sizes_.size(); first += sizes_[b], ++b) {
+    same = std::equal(blocks[b], blocks[b] + sizes_[b], last_.begin() + first);
   }
-  if (now != last_) {
+  if (!same) {
     JointParameters p = fixed_;
     p.centre = blocks[0];
     if (p.type == JointType::kUniversal) p.rotation = blocks[1];
     std::copy(blocks[sizes_.size() - 1], blocks[sizes_.size() - 1] + 6, p.offset);
     prepared_ = PrepareJoint(p);
-    last_ = std::move(now);
+    last_ = Flatten(blocks, sizes_);
   }
   return prepared_;
 }
