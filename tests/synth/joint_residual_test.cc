@@ -258,8 +258,6 @@ TEST(ProjectedSamplesCost, PredictedAnglesAreTheSolvedOnesToSecondOrderOnExactDa
     SCOPED_TRACE(JointTypeName(type));
     const Prediction once = PredictAfterMove(type, 0.0, 1e-3),
                      twice = PredictAfterMove(type, 0.0, 2e-3);
-    std::printf("exact %s: moved %g error %g ratio %g\n", JointTypeName(type).data(), once.moved,
-                once.error, twice.error / once.error);
     EXPECT_GT(once.moved, 1e-4);
     EXPECT_LT(once.error, 1e-2 * once.moved);
     EXPECT_GT(twice.error / once.error, 3.0);
@@ -277,8 +275,6 @@ TEST(ProjectedSamplesCost, PredictedAnglesAreOffByTheResidualsShareOnNoisyData) 
     SCOPED_TRACE(JointTypeName(type));
     const Prediction small = PredictAfterMove(type, 1e-3, 1e-4),
                      large = PredictAfterMove(type, 1e-3, 1e-3);
-    std::printf("noisy %s: %g %g ratio %g\n", JointTypeName(type).data(), small.error / small.moved,
-                large.error / large.moved, large.error / small.error);
     EXPECT_LT(small.error, 5e-2 * small.moved);
     EXPECT_LT(large.error, 5e-2 * large.moved);
     EXPECT_GT(large.error / small.error, 7.0);
