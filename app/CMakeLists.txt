@@ -13,7 +13,12 @@ humsynth_set_warnings(humsynth_commands)
 # `humsynth render` and report.html's pictures, drawn headless (links EGL through sim_render).
 target_link_libraries(humsynth_commands PUBLIC humsynth::sim_render)
 
+# How a process that synthesizes sets up the C library (the heap), shared with the benchmarks.
+add_library(humsynth_process STATIC heap.cc)
+target_include_directories(humsynth_process PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+humsynth_set_warnings(humsynth_process)
+
 add_executable(humsynth main.cc)
-target_link_libraries(humsynth PRIVATE humsynth_commands)
+target_link_libraries(humsynth PRIVATE humsynth_commands humsynth_process)
 target_compile_definitions(humsynth PRIVATE HUMSYNTH_VERSION="${PROJECT_VERSION}")
 humsynth_set_warnings(humsynth)

@@ -1,6 +1,6 @@
 #pragma once
 
-#include <humsynth/synth/performer.h>
+#include <humsynth/synth/synthetic/performer.h>
 
 #include <ostream>
 #include <string>

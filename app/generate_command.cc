@@ -14,7 +14,7 @@ void RunGenerate(const synth::PerformerOptions& options, const std::string& dir,
                 "noise %.3g mm, artefact %.3g mm/rad, gaps %.3g\n",
                 std::string(synth::PerformerMotionName(options.motion)).c_str(),
                 static_cast<unsigned long long>(options.seed), options.frames, options.rate_hz,
-                performer.markers.pointCount(), options.noise_mm, options.sta_mm_per_rad,
+                performer.markers.PointCount(), options.noise_mm, options.sta_mm_per_rad,
                 options.gaps);
   out << line << "wrote " << dir << "/capture.c3d, capture.trc, markerset.json, truth.json, "
       << "truth_trajectory.csv\n";

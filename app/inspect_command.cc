@@ -1,11 +1,11 @@
 #include "inspect_command.h"
 
-#include <humsynth/synth/asf_amc.h>
-#include <humsynth/synth/bvh.h>
-#include <humsynth/synth/input_error.h>
-#include <humsynth/synth/marker_capture.h>
-#include <humsynth/synth/marker_set.h>
-#include <humsynth/synth/segment_fit.h>
+#include <humsynth/synth/capture/asf_amc.h>
+#include <humsynth/synth/capture/bvh.h>
+#include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/capture/marker_capture.h>
+#include <humsynth/synth/capture/marker_set.h>
+#include <humsynth/synth/framing/segment_fit.h>
 
 #include <algorithm>
 #include <cctype>
@@ -61,15 +61,15 @@ std::vector<std::string> UniqueKeys(const std::vector<std::string>& labels) {
 
 void InspectMarkers(const InspectOptions& options, std::ostream& out) {
   const synth::MarkerCapture c = synth::ReadMarkerCapture(options.capture);
-  const int frames = c.frameCount();
+  const int frames = c.FrameCount();
   if (options.frame < 0 || options.frame >= std::max(frames, 1)) {
     throw InputError(options.capture + ": --frame " + std::to_string(options.frame) +
                      " is outside the capture's frames 0.." + std::to_string(frames - 1));
   }
-  std::vector<double> missing(c.pointCount(), 0.0);
-  for (int p = 0; p < c.pointCount(); ++p) {
+  std::vector<double> missing(c.PointCount(), 0.0);
+  for (int p = 0; p < c.PointCount(); ++p) {
     int n = 0;
-    for (int f = 0; f < frames; ++f) n += !c.visible(f, p);
+    for (int f = 0; f < frames; ++f) n += !c.Visible(f, p);
     missing[p] = frames ? static_cast<double>(n) / frames : 0.0;
   }
   if (options.json) {
@@ -84,10 +84,10 @@ void InspectMarkers(const InspectOptions& options, std::ostream& out) {
     doc["labels"] = c.labels;
     const std::vector<std::string> keys = UniqueKeys(c.labels);
     Json types = Json::object(), gaps = Json::object(), positions = Json::object();
-    for (int p = 0; p < c.pointCount(); ++p) {
+    for (int p = 0; p < c.PointCount(); ++p) {
       types[keys[p]] = TypeName(c.types[p]);
       gaps[keys[p]] = missing[p];
-      if (frames > 0 && c.visible(options.frame, p)) {
+      if (frames > 0 && c.Visible(options.frame, p)) {
         const Eigen::Vector3d& v = c.position(options.frame, p);
         positions[keys[p]] = Json::array({v.x(), v.y(), v.z()});
       } else {
@@ -113,10 +113,10 @@ void InspectMarkers(const InspectOptions& options, std::ostream& out) {
   out << line;
   std::map<std::string, int> by_type;
   for (synth::PointType t : c.types) ++by_type[TypeName(t)];
-  out << "  points      " << c.pointCount();
+  out << "  points      " << c.PointCount();
   for (const auto& [type, n] : by_type) out << ", " << n << " " << type << (n > 1 ? "s" : "");
   out << "\n  markers and missing samples:\n";
-  for (int p = 0; p < c.pointCount(); ++p) {
+  for (int p = 0; p < c.PointCount(); ++p) {
     if (c.types[p] != synth::PointType::kMarker) continue;
     std::snprintf(line, sizeof line, "    %-24s %6.1f %%\n", c.labels[p].c_str(), 100 * missing[p]);
     out << line;
@@ -136,7 +136,7 @@ void InspectMarkers(const InspectOptions& options, std::ostream& out) {
     for (int f = 0; f < frames_fit.frame_count; ++f) {
       if (track.tracked[f]) sum += track.residual_m[f];
     }
-    const int n = track.trackedCount();
+    const int n = track.TrackedCount();
     std::snprintf(line, sizeof line,
                   "    %-12s tracked %5.1f %%, mean fit residual %5.2f mm (%zu markers)\n",
                   track.name.c_str(), 100.0 * n / std::max(frames_fit.frame_count, 1),
@@ -154,7 +154,7 @@ void InspectBvh(const InspectOptions& options, std::ostream& out) {
     doc["path"] = m.path;
     doc["format"] = "BVH";
     doc["frames"] = m.frame_count;
-    doc["rate_hz"] = m.rateHz();
+    doc["rate_hz"] = m.RateHz();
     doc["metres_per_unit"] = m.metres_per_unit;
     Json joints = Json::array();
     for (const synth::BvhJoint& j : m.joints) {
@@ -171,7 +171,7 @@ void InspectBvh(const InspectOptions& options, std::ostream& out) {
   std::snprintf(line, sizeof line,
                 "%s\n  format      BVH\n  frames      %d\n  rate        %.6g Hz\n"
                 "  length unit %.6g m\n  joints      %zu\n",
-                m.path.c_str(), m.frame_count, m.rateHz(), m.metres_per_unit, m.joints.size());
+                m.path.c_str(), m.frame_count, m.RateHz(), m.metres_per_unit, m.joints.size());
   out << line;
   for (const synth::BvhJoint& j : m.joints) {
     out << "    " << j.name << (j.parent >= 0 ? " (in " + m.joints[j.parent].name + ")" : "")

@@ -1,7 +1,7 @@
 // humsynth: the command-line program, a thin layer over the synth, mjcf_export and sim libraries.
 
-#include <humsynth/synth/heap.h>
-#include <humsynth/synth/input_error.h>
+#include "heap.h"
+#include <humsynth/synth/base/input_error.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -64,7 +64,7 @@ std::set<std::string> OptionNames(const CLI::App& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  humsynth::synth::KeepFreedArraysInTheHeap();
+  humsynth::app::KeepFreedArraysInTheHeap();
   CLI::App app{"humsynth: turn motion capture of a person into a humanoid MuJoCo can run"};
   app.set_version_flag("--version", std::string("humsynth ") + HUMSYNTH_VERSION);
   app.require_subcommand(0, 1);

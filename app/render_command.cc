@@ -1,9 +1,10 @@
 #include "render_command.h"
 
 #include <humsynth/sim/motion_pictures.h>
-#include <humsynth/synth/input_error.h>
-#include <humsynth/synth/segments_csv.h>
-#include <humsynth/synth/trajectory.h>
+#include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/io/segments_csv.h>
+#include <humsynth/synth/io/trajectory_csv.h>
+#include <humsynth/synth/model/trajectory.h>
 
 #include <algorithm>
 #include <chrono>

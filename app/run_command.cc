@@ -2,7 +2,7 @@
 
 #include <humsynth/sim/image.h>
 #include <humsynth/sim/motion_pictures.h>
-#include <humsynth/synth/atomic_file.h>
+#include <humsynth/synth/base/atomic_file.h>
 
 #include <chrono>
 #include <cstdint>

@@ -4,8 +4,8 @@
 /// run's skeleton, trajectory and replays into tables and SVG plots.
 
 #include <humsynth/sim/replay.h>
-#include <humsynth/synth/skeleton.h>
-#include <humsynth/synth/trajectory.h>
+#include <humsynth/synth/model/skeleton.h>
+#include <humsynth/synth/model/trajectory.h>
 
 #include <string>
 #include <vector>

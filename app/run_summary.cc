@@ -1,7 +1,7 @@
 #include "run_summary.h"
 
-#include <humsynth/synth/atomic_file.h>
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/base/atomic_file.h>
+#include <humsynth/synth/base/input_error.h>
 
 #include <algorithm>
 #include <cmath>

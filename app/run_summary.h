@@ -4,7 +4,7 @@
 /// (`humsynth.run/1`), and the row `humsynth batch` puts in summary.csv.
 
 #include <humsynth/sim/replay.h>
-#include <humsynth/synth/skeleton.h>
+#include <humsynth/synth/model/skeleton.h>
 
 #include <limits>
 #include <string>

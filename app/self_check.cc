@@ -2,8 +2,8 @@
 
 #include <humsynth/mjcf_export/chain_mjcf.h>
 #include <humsynth/sim/chain_kinematics.h>
-#include <humsynth/synth/error_metric.h>
-#include <humsynth/synth/example_chains.h>
+#include <humsynth/synth/math/error_metric.h>
+#include <humsynth/synth/model/example_chains.h>
 
 #include <algorithm>
 #include <cmath>
@@ -50,7 +50,7 @@ CheckResult CheckChain(const Chain& chain, const std::vector<std::vector<double>
   for (std::size_t k = 0; k < chain.joints.size(); ++k) {
     out << (k ? "-" : "") << synth::JointTypeName(chain.joints[k].type);
   }
-  out << " chain, " << chain.dof() << " hinges (world frame, reference configuration)\n";
+  out << " chain, " << chain.Dof() << " hinges (world frame, reference configuration)\n";
   for (const Joint& joint : chain.joints) {
     out << "  " << joint.name << "  " << synth::JointTypeName(joint.type)
         << "  c = " << Vec(joint.center) << "\n";
@@ -59,8 +59,8 @@ CheckResult CheckChain(const Chain& chain, const std::vector<std::vector<double>
     }
   }
 
-  const std::string xml = mjcf::ChainToMjcf(chain);
-  const std::vector<std::string> links = mjcf::ChainLinkNames(chain);
+  const std::string xml = mjcf_export::ChainToMjcf(chain);
+  const std::vector<std::string> links = mjcf_export::ChainLinkNames(chain);
   sim::ModelPtr model = sim::LoadModelFromString(xml, chain.name + ".xml");
   sim::DataPtr data = sim::MakeData(*model);
 
@@ -70,13 +70,13 @@ CheckResult CheckChain(const Chain& chain, const std::vector<std::vector<double>
     out << "\n";
     const double* theta = angles.data();
     for (const Joint& joint : chain.joints) {
-      const DualQuaterniond closed = joint.displacement(theta);
+      const DualQuaterniond closed = joint.Displacement(theta);
       const DualQuaterniond product = synth::HingeProduct(joint.center, joint.axes, theta);
       const double diff = (closed.vector8() - product.vector8()).norm();
       result.closed_form = std::max(result.closed_form, diff);
       out << "    " << joint.name << " " << Dq(closed)
           << "  |closed form - hinge product| = " << diff << "\n";
-      theta += joint.dof();
+      theta += joint.Dof();
     }
     const std::vector<DualQuaterniond> links_dq =
         synth::LinkDisplacements(chain, DualQuaterniond::Identity(), angles);

@@ -1,6 +1,6 @@
 #include "staging_folder.h"
 
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/base/input_error.h>
 #include <signal.h>
 #include <unistd.h>
 

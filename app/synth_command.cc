@@ -1,13 +1,17 @@
 #include "synth_command.h"
 
 #include <humsynth/mjcf_export/scene_mjcf.h>
-#include <humsynth/synth/asf_amc.h>
-#include <humsynth/synth/bvh.h>
-#include <humsynth/synth/input_error.h>
-#include <humsynth/synth/marker_capture.h>
-#include <humsynth/synth/marker_set.h>
-#include <humsynth/synth/segment_fit.h>
-#include <humsynth/synth/topology_comparison.h>
+#include <humsynth/synth/analysis/topology_comparison.h>
+#include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/capture/asf_amc.h>
+#include <humsynth/synth/capture/bvh.h>
+#include <humsynth/synth/capture/marker_capture.h>
+#include <humsynth/synth/capture/marker_set.h>
+#include <humsynth/synth/framing/segment_fit.h>
+#include <humsynth/synth/io/segments_csv.h>
+#include <humsynth/synth/io/skeleton_json.h>
+#include <humsynth/synth/io/topology_file.h>
+#include <humsynth/synth/io/trajectory_csv.h>
 
 #include <algorithm>
 #include <cctype>
@@ -39,7 +43,7 @@ void LogObservability(const synth::Skeleton& skeleton, std::ostream& log) {
         std::snprintf(line, sizeof line, " centre ±%.3f mm", 1e3 * u.centre_m);
       }
       text += line;
-      const std::vector<std::string> hinges = j.joint().hingeNames();
+      const std::vector<std::string> hinges = j.joint().HingeNames();
       for (std::size_t k = 0; k < u.axes_rad.size() && k < hinges.size(); ++k) {
         std::snprintf(line, sizeof line, ", axis %s ±%.3f°", hinges[k].c_str(),
                       kDeg * u.axes_rad[k]);
@@ -65,12 +69,12 @@ void AddMarkerFacts(const synth::MarkerCapture& capture, const synth::MarkerSet&
   int markers = 0;
   long long samples = 0;
   long long missing = 0;
-  for (int p = 0; p < capture.pointCount(); ++p) {
+  for (int p = 0; p < capture.PointCount(); ++p) {
     if (capture.types[p] != synth::PointType::kMarker) continue;
     ++markers;
-    for (int f = 0; f < capture.frameCount(); ++f) {
+    for (int f = 0; f < capture.FrameCount(); ++f) {
       ++samples;
-      if (!capture.visible(f, p)) ++missing;
+      if (!capture.Visible(f, p)) ++missing;
     }
   }
   facts.rows.emplace_back("format", capture.format);
@@ -161,8 +165,8 @@ SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& 
   synth::WriteSkeleton((dir / "skeleton.json").string(), result.skeleton);
   synth::WriteTrajectory((dir / "trajectory.csv").string(), result.trajectory);
   synth::WriteSegmentFrames((dir / "segments.csv").string(), frames);
-  mjcf::WriteAvatar((dir / "avatar.xml").string(), result.skeleton, options.avatar);
-  mjcf::WriteScene(dir.string());
+  mjcf_export::WriteAvatar((dir / "avatar.xml").string(), result.skeleton, options.avatar);
+  mjcf_export::WriteScene(dir.string());
 
   char line[256];
   std::snprintf(line, sizeof line, "%-11s %-5s %-26s %9s %9s %9s %6s %8s\n", "joint", "type",
@@ -181,7 +185,7 @@ SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& 
   std::snprintf(line, sizeof line,
                 "%d joints, %d hinges, %d frames in %.3f s; wrote "
                 "%s/{skeleton.json,trajectory.csv,segments.csv,avatar.xml,scene.xml}\n",
-                static_cast<int>(result.skeleton.joints.size()), result.skeleton.dof(),
+                static_cast<int>(result.skeleton.joints.size()), result.skeleton.Dof(),
                 frames.frame_count, result.seconds, options.output.c_str());
   out << line;
   LogObservability(result.skeleton, log);

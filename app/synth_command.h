@@ -1,8 +1,8 @@
 #pragma once
 
 #include <humsynth/mjcf_export/avatar_mjcf.h>
-#include <humsynth/synth/segment_frames.h>
-#include <humsynth/synth/skeleton_synthesis.h>
+#include <humsynth/synth/model/segment_frames.h>
+#include <humsynth/synth/synthesis/skeleton_synthesis.h>
 
 #include <optional>
 #include <ostream>
@@ -41,7 +41,7 @@ struct SynthOptions {
   int max_frames = 0;
   int repeats = 1;
   std::string output;
-  mjcf::AvatarOptions avatar;  ///< --mass
+  mjcf_export::AvatarOptions avatar;  ///< --mass
   /// Also fit every tracked joint as rigid, R, T and S: topologies.json and a table.
   bool compare_topologies = false;
 };

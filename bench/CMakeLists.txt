@@ -13,7 +13,7 @@ humsynth_add_benchmark(trc_bench SOURCES trc_bench.cc LIBS humsynth::synth)
 humsynth_add_benchmark(c3d_bench SOURCES c3d_bench.cc LIBS humsynth::synth)
 # The solver experiments rebuild joint_synthesis.cc's Ceres problem, so this one links Ceres too.
 humsynth_add_benchmark(synthesis_bench SOURCES synthesis_bench.cc
-                       LIBS humsynth::synth Ceres::ceres)
+                       LIBS humsynth::synth Ceres::ceres humsynth_process)
 
 humsynth_add_benchmark(replay_bench SOURCES replay_bench.cc LIBS humsynth::sim)
 

@@ -4,8 +4,8 @@
 // shape is written to the temporary folder instead. Also times EncodeC3d and ParseC3d from memory.
 
 #include <benchmark/benchmark.h>
-#include <humsynth/synth/atomic_file.h>
-#include <humsynth/synth/c3d.h>
+#include <humsynth/synth/base/atomic_file.h>
+#include <humsynth/synth/capture/c3d.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -59,7 +59,7 @@ void SetCounters(benchmark::State& state, std::size_t bytes, int frames) {
 }
 
 int FrameCount() {
-  static const int frames = humsynth::synth::ReadC3d(BenchFile()).frameCount();
+  static const int frames = humsynth::synth::ReadC3d(BenchFile()).FrameCount();
   return frames;
 }
 
@@ -104,7 +104,7 @@ void BM_EncodeC3d(benchmark::State& state) {
     bytes = data.size();
     benchmark::DoNotOptimize(data.data());
   }
-  SetCounters(state, bytes, c.frameCount());
+  SetCounters(state, bytes, c.FrameCount());
 }
 BENCHMARK(BM_EncodeC3d);
 

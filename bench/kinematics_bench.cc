@@ -2,9 +2,9 @@
 // beside the same work done with Eigen::Isometry3d (4x4 affine maths) in the same process.
 
 #include <benchmark/benchmark.h>
-#include <humsynth/synth/dual_quaternion.h>
-#include <humsynth/synth/example_chains.h>
-#include <humsynth/synth/joint_models.h>
+#include <humsynth/synth/math/dual_quaternion.h>
+#include <humsynth/synth/model/example_chains.h>
+#include <humsynth/synth/model/joint_models.h>
 
 #include <random>
 #include <vector>

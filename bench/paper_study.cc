@@ -10,17 +10,17 @@
 // --out writes the tables as Markdown to FILE and the per-joint rows as CSV beside it
 // (FILE with its extension replaced by .csv).
 
-#include <humsynth/synth/body_model.h>
-#include <humsynth/synth/bvh.h>
-#include <humsynth/synth/error_metric.h>
-#include <humsynth/synth/joint_estimate.h>
-#include <humsynth/synth/joint_synthesis.h>
-#include <humsynth/synth/marker_capture.h>
-#include <humsynth/synth/marker_set.h>
-#include <humsynth/synth/performer.h>
-#include <humsynth/synth/segment_fit.h>
-#include <humsynth/synth/skeleton_comparison.h>
-#include <humsynth/synth/skeleton_synthesis.h>
+#include <humsynth/synth/model/body_model.h>
+#include <humsynth/synth/capture/bvh.h>
+#include <humsynth/synth/math/error_metric.h>
+#include <humsynth/synth/synthesis/joint_estimate.h>
+#include <humsynth/synth/synthesis/joint_synthesis.h>
+#include <humsynth/synth/capture/marker_capture.h>
+#include <humsynth/synth/capture/marker_set.h>
+#include <humsynth/synth/synthetic/performer.h>
+#include <humsynth/synth/framing/segment_fit.h>
+#include <humsynth/synth/analysis/skeleton_comparison.h>
+#include <humsynth/synth/synthesis/skeleton_synthesis.h>
 
 #include <algorithm>
 #include <chrono>
@@ -105,7 +105,7 @@ hs::JointMotion Subsample(const hs::JointMotion& motion, int count) {
 // Errors of a structure on every frame of `motion` with each frame's angles from the closed form
 // (the structure held): the same per-frame inverse kinematics for every structure compared.
 hs::JointErrors ErrorsOnAllFrames(const hs::Joint& joint, const hs::JointMotion& motion) {
-  const int dof = joint.dof();
+  const int dof = joint.Dof();
   std::vector<double> angles(motion.relative.size() * dof);
   for (std::size_t i = 0; i < motion.relative.size(); ++i) {
     hs::EstimateAngles(joint, motion.relative[i].real(), &angles[i * dof]);
@@ -177,8 +177,8 @@ CaseResult Analyse(const std::string& name, bool real, const hs::SegmentFrames& 
     row.frames = j.frames_used;
     double sum = 0;
     for (std::size_t k = 0; k < motion.relative.size(); ++k) {
-      const int dof = s.joint.dof();
-      sum += hs::PaperError(s.joint.displacement(&s.angles[k * dof]), motion.relative[k]);
+      const int dof = s.joint.Dof();
+      sum += hs::PaperError(s.joint.Displacement(&s.angles[k * dof]), motion.relative[k]);
     }
     row.eps_mean = motion.relative.empty() ? 0 : sum / motion.relative.size();
     row.eps_rms = j.error->dq.rms;
@@ -228,7 +228,7 @@ CaseResult GeneratedCase(const std::string& name, const hs::PerformerOptions& op
 
 // Keeps every k-th frame so at most `max_frames` remain.
 int SubsampleCapture(hs::MarkerCapture& capture, int max_frames) {
-  const int n = capture.frameCount();
+  const int n = capture.FrameCount();
   const int k = (n + max_frames - 1) / max_frames;
   if (k <= 1) return 1;
   const std::size_t points = capture.labels.size();
@@ -254,18 +254,18 @@ CaseResult RealCase(const std::string& name, const fs::path& path, int max_frame
     std::ostringstream note;
     if (ext == ".bvh") {
       hs::BvhMotion motion = hs::ReadBvh(path.string());
-      note << "BVH, " << motion.frame_count << " frames @ " << motion.rateHz()
+      note << "BVH, " << motion.frame_count << " frames @ " << motion.RateHz()
            << " Hz, CMU joint map";
       frames = hs::SegmentFramesFromBvh(motion, hs::CmuBvhMapping(), 'y', 0);
       if (frames.frame_count > max_frames) note << " (not subsampled: BVH frames are cheap)";
     } else {
       hs::MarkerCapture capture = hs::ReadMarkerCapture(path.string());
-      const int n = capture.frameCount();
+      const int n = capture.FrameCount();
       const double rate = capture.rate_hz;
       const hs::MarkerSet set = hs::ChooseMarkerSet("", capture);
       const int k = SubsampleCapture(capture, max_frames);
       note << capture.format << ", " << n << " frames @ " << rate << " Hz, marker set " << set.name;
-      if (k > 1) note << ", every " << k << "th frame kept (" << capture.frameCount() << ")";
+      if (k > 1) note << ", every " << k << "th frame kept (" << capture.FrameCount() << ")";
       frames = hs::FitSegmentFrames(capture, set);
     }
     note << ", " << frames.segments.size() << " segments tracked";

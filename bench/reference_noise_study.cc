@@ -5,10 +5,10 @@
 //
 //   reference_noise_study [--seeds N] [--frames N] [--noise MM] [--motion NAME]
 
-#include <humsynth/synth/performer.h>
-#include <humsynth/synth/segment_fit.h>
-#include <humsynth/synth/skeleton_comparison.h>
-#include <humsynth/synth/skeleton_synthesis.h>
+#include <humsynth/synth/synthetic/performer.h>
+#include <humsynth/synth/framing/segment_fit.h>
+#include <humsynth/synth/analysis/skeleton_comparison.h>
+#include <humsynth/synth/synthesis/skeleton_synthesis.h>
 
 #include <algorithm>
 #include <cmath>

@@ -9,7 +9,7 @@
 #include <humsynth/mjcf_export/scene_mjcf.h>
 #include <humsynth/sim/mujoco_model.h>
 #include <humsynth/sim/offscreen_renderer.h>
-#include <humsynth/synth/performer.h>
+#include <humsynth/synth/synthetic/performer.h>
 
 #include <chrono>
 #include <cstdio>
@@ -37,13 +37,13 @@ const Setup& GetSetup() {
     options.frames = 10;
     setup->performer = synth::GeneratePerformer(options);
     setup->model =
-        sim::LoadModelFromString(mjcf::AvatarToMjcf(setup->performer.truth), "avatar.xml");
+        sim::LoadModelFromString(mjcf_export::AvatarToMjcf(setup->performer.truth), "avatar.xml");
     // The scene includes avatar.xml by file name, so both go to disk.
     const std::filesystem::path dir =
         std::filesystem::temp_directory_path() / "humsynth_render_bench";
     std::filesystem::create_directories(dir);
-    mjcf::WriteAvatar((dir / "avatar.xml").string(), setup->performer.truth);
-    setup->scene = sim::LoadModelFromFile(mjcf::WriteScene(dir.string()));
+    mjcf_export::WriteAvatar((dir / "avatar.xml").string(), setup->performer.truth);
+    setup->scene = sim::LoadModelFromFile(mjcf_export::WriteScene(dir.string()));
     setup->data = sim::MakeData(*setup->model);
     mj_forward(setup->model.get(), setup->data.get());
     for (const synth::SegmentTrack& track : setup->performer.true_segments.segments)

@@ -8,7 +8,7 @@
 #include <benchmark/benchmark.h>
 #include <humsynth/mjcf_export/avatar_mjcf.h>
 #include <humsynth/sim/replay.h>
-#include <humsynth/synth/performer.h>
+#include <humsynth/synth/synthetic/performer.h>
 
 #include <algorithm>
 #include <cmath>
@@ -43,7 +43,7 @@ const Setup& GetSetup(int frames) {
     options.motion = synth::PerformerMotion::kWalk;
     options.frames = frames;
     s->performer = synth::GeneratePerformer(options);
-    s->model = sim::LoadModelFromString(mjcf::AvatarToMjcf(s->performer.truth), "avatar.xml");
+    s->model = sim::LoadModelFromString(mjcf_export::AvatarToMjcf(s->performer.truth), "avatar.xml");
     s->model->opt.timestep = kStep;
     s->replayer = std::make_unique<sim::Replayer>(*s->model, s->performer.truth_trajectory,
                                                   s->performer.true_segments);

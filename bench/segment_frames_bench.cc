@@ -3,8 +3,8 @@
 // touches every sample), measured in the same process.
 
 #include <benchmark/benchmark.h>
-#include <humsynth/synth/performer.h>
-#include <humsynth/synth/segment_fit.h>
+#include <humsynth/synth/synthetic/performer.h>
+#include <humsynth/synth/framing/segment_fit.h>
 
 #include <map>
 
@@ -44,10 +44,10 @@ void BM_ClusterCentroids(benchmark::State& state) {
   std::vector<std::vector<int>> clusters;
   for (const auto& [segment, labels] : p.marker_set.segments) {
     std::vector<int> points;
-    for (const std::string& label : labels) points.push_back(p.markers.markerIndex(label));
+    for (const std::string& label : labels) points.push_back(p.markers.MarkerIndex(label));
     clusters.push_back(points);
   }
-  const int frames = p.markers.frameCount();
+  const int frames = p.markers.FrameCount();
   std::vector<Eigen::Vector3d> centroids(clusters.size() * frames);
   for (auto _ : state) {
     for (int f = 0; f < frames; ++f) {
@@ -55,7 +55,7 @@ void BM_ClusterCentroids(benchmark::State& state) {
         Eigen::Vector3d sum = Eigen::Vector3d::Zero();
         int n = 0;
         for (int point : clusters[c]) {
-          if (p.markers.visible(f, point)) sum += p.markers.position(f, point), ++n;
+          if (p.markers.Visible(f, point)) sum += p.markers.position(f, point), ++n;
         }
         centroids[f * clusters.size() + c] = sum / std::max(n, 1);
       }

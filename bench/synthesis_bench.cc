@@ -13,13 +13,13 @@
 #include <ceres/ceres.h>
 #include <ceres/line_manifold.h>
 #include <ceres/rotation.h>
-#include <humsynth/synth/body_model.h>
-#include <humsynth/synth/heap.h>
-#include <humsynth/synth/joint_estimate.h>
-#include <humsynth/synth/joint_synthesis.h>
-#include <humsynth/synth/performer.h>
-#include <humsynth/synth/segment_fit.h>
-#include <humsynth/synth/skeleton_synthesis.h>
+#include <humsynth/synth/model/body_model.h>
+#include "heap.h"
+#include <humsynth/synth/synthesis/joint_estimate.h>
+#include <humsynth/synth/synthesis/joint_synthesis.h>
+#include <humsynth/synth/synthetic/performer.h>
+#include <humsynth/synth/framing/segment_fit.h>
+#include <humsynth/synth/synthesis/skeleton_synthesis.h>
 
 #include <algorithm>
 #include <array>
@@ -194,7 +194,7 @@ void BM_WholeSkeletonSubsampled(benchmark::State& state) {
       const hs::JointMotion few = Subsample(motion, kSubsample);
       const hs::JointSolution s =
           hs::SolveJoint(def.name, def.type, few, hs::EstimateJoint(def.name, def.type, few));
-      const int dof = s.joint.dof();
+      const int dof = s.joint.Dof();
       std::vector<double> angles(motion.relative.size() * dof);
       for (std::size_t i = 0; i < motion.relative.size(); ++i) {
         hs::EstimateAngles(s.joint, motion.relative[i].real(), &angles[i * dof]);
@@ -452,7 +452,7 @@ hs::Joint SolveReplica(const Variant& variant, const JointProblem& j, std::vecto
     for (std::size_t i = 0; i < motion.relative.size(); ++i) {
       DualQuaterniond x = to_local * motion.relative[i] * from_local;
       double* theta = &(*angles)[i * dof];
-      if (local.displacement(theta).vector8().dot(x.vector8()) < 0) x = -x;
+      if (local.Displacement(theta).vector8().dot(x.vector8()) < 0) x = -x;
       switch (type) {
         case JointType::kSpherical:
           problem.AddResidualBlock(
@@ -602,7 +602,7 @@ class SynthesisReporter : public humsynth::bench::RatioReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
-  humsynth::synth::KeepFreedArraysInTheHeap();
+  humsynth::app::KeepFreedArraysInTheHeap();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   SynthesisReporter reporter;

@@ -2,8 +2,8 @@
 // ReadFileBytes of the same file (pure I/O) in the same process, plus EncodeTrc.
 
 #include <benchmark/benchmark.h>
-#include <humsynth/synth/atomic_file.h>
-#include <humsynth/synth/trc.h>
+#include <humsynth/synth/base/atomic_file.h>
+#include <humsynth/synth/capture/trc.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -97,7 +97,7 @@ void BM_ReadTrcShared(benchmark::State& state) {
   int frames = 0;
   for (auto _ : state) {
     const MarkerCapture c = humsynth::synth::ReadTrc(path);
-    frames = c.frameCount();
+    frames = c.FrameCount();
     benchmark::DoNotOptimize(c.positions.data());
   }
   SetThroughput(state, bytes, frames);

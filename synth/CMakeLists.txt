@@ -9,48 +9,51 @@ foreach(file IN LISTS humsynth_markerset_files)
   string(APPEND HUMSYNTH_EMBEDDED_MARKERSETS "      R\"humsynth(${content})humsynth\",\n")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${file}")
 endforeach()
-configure_file(src/embedded_marker_sets.cc.in
+configure_file(src/capture/embedded_marker_sets.cc.in
                "${CMAKE_CURRENT_BINARY_DIR}/embedded_marker_sets.cc" @ONLY)
 
 humsynth_add_library(synth
   SOURCES
-    src/asf_amc.cc
-    src/atomic_file.cc
-    src/body_model.cc
-    src/convergence_callback.cc
-    src/bvh.cc
-    src/c3d_reader.cc
-    src/c3d_writer.cc
-    src/csv_reader.cc
+    src/analysis/skeleton_comparison.cc
+    src/analysis/topology_comparison.cc
+    src/base/atomic_file.cc
+    src/capture/asf_amc.cc
+    src/capture/bvh.cc
+    src/capture/c3d_reader.cc
+    src/capture/c3d_writer.cc
+    src/capture/marker_capture.cc
+    src/capture/marker_capture_reader.cc
     "${CMAKE_CURRENT_BINARY_DIR}/embedded_marker_sets.cc"
-    src/error_metric.cc
-    src/example_chains.cc
-    src/heap.cc
-    src/joint_estimate.cc
-    src/joint_ik.cc
-    src/joint_models.cc
-    src/joint_observability.cc
-    src/joint_residual.cc
-    src/joint_synthesis.cc
-    src/reference_pose.cc
-    src/marker_capture.cc
-    src/marker_capture_reader.cc
-    src/marker_set.cc
-    src/performer.cc
-    src/performer_files.cc
-    src/projected_samples_cost.cc
-    src/sample_block_cost.cc
-    src/segment_fit.cc
-    src/segments_csv_reader.cc
-    src/skeleton.cc
-    src/skeleton_comparison.cc
-    src/skeleton_synthesis.cc
-    src/trajectory.cc
-    src/trajectory_reader.cc
-    src/two_marker_segments.cc
-    src/segment_frames.cc
-    src/topology_comparison.cc
-    src/trc.cc
+    src/capture/marker_set.cc
+    src/capture/trc.cc
+    src/framing/segment_fit.cc
+    src/framing/two_marker_segments.cc
+    src/io/csv_reader.cc
+    src/io/segments_csv.cc
+    src/io/skeleton_json.cc
+    src/io/topology_file.cc
+    src/io/trajectory_csv.cc
+    src/math/error_metric.cc
+    src/model/body_model.cc
+    src/model/example_chains.cc
+    src/model/joint_models.cc
+    src/model/segment_frames.cc
+    src/model/skeleton.cc
+    src/model/topology.cc
+    src/synthesis/convergence_callback.cc
+    src/synthesis/joint_estimate.cc
+    src/synthesis/joint_ik.cc
+    src/synthesis/joint_observability.cc
+    src/synthesis/joint_residual.cc
+    src/synthesis/joint_synthesis.cc
+    src/synthesis/projected_samples_cost.cc
+    src/synthesis/reference_pose.cc
+    src/synthesis/sample_block_cost.cc
+    src/synthesis/skeleton_synthesis.cc
+    src/synthetic/performer.cc
+    src/synthetic/performer_files.cc
   PUBLIC_LIBS Eigen3::Eigen
   PRIVATE_LIBS nlohmann_json::nlohmann_json Ceres::ceres
 )
+# Sources name their internal headers by role, as "synthesis/internal/joint_residual.h".
+target_include_directories(humsynth_synth PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")

@@ -7,33 +7,32 @@ target_compile_definitions(humsynth_test_support INTERFACE
 
 humsynth_add_test(synth_test
   SOURCES
-    synth/asf_amc_test.cc
-    synth/autodiff_test.cc
-    synth/bvh_test.cc
-    synth/c3d_test.cc
-    synth/convergence_callback_test.cc
-    synth/dual_quaternion_test.cc
-    synth/error_metric_test.cc
-    synth/heap_test.cc
-    synth/joint_estimate_test.cc
-    synth/joint_models_test.cc
-    synth/joint_observability_test.cc
-    synth/joint_residual_test.cc
-    synth/joint_synthesis_test.cc
-    synth/marker_set_test.cc
-    synth/performer_test.cc
-    synth/segment_fit_test.cc
-    synth/segments_csv_test.cc
-    synth/shared_segment_frames_test.cc
-    synth/skeleton_comparison_test.cc
-    synth/skeleton_synthesis_test.cc
-    synth/skeleton_test.cc
-    synth/topology_comparison_test.cc
-    synth/trajectory_reader_test.cc
-    synth/trc_test.cc
+    synth/analysis/skeleton_comparison_test.cc
+    synth/analysis/topology_comparison_test.cc
+    synth/capture/asf_amc_test.cc
+    synth/capture/bvh_test.cc
+    synth/capture/c3d_test.cc
+    synth/capture/marker_set_test.cc
+    synth/capture/trc_test.cc
+    synth/framing/segment_fit_test.cc
+    synth/framing/shared_segment_frames_test.cc
+    synth/io/segments_csv_test.cc
+    synth/io/skeleton_json_test.cc
+    synth/io/trajectory_csv_test.cc
+    synth/math/autodiff_test.cc
+    synth/math/dual_quaternion_test.cc
+    synth/math/error_metric_test.cc
+    synth/model/joint_models_test.cc
+    synth/synthesis/convergence_callback_test.cc
+    synth/synthesis/joint_estimate_test.cc
+    synth/synthesis/joint_observability_test.cc
+    synth/synthesis/joint_residual_test.cc
+    synth/synthesis/joint_synthesis_test.cc
+    synth/synthesis/skeleton_synthesis_test.cc
+    synth/synthetic/performer_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)
 # joint_residual_test and convergence_callback_test are white-box tests of the synthesis' internals
-# (synth/src/internal).
+# (synth/src/<role>/internal).
 target_include_directories(synth_test PRIVATE ${PROJECT_SOURCE_DIR}/synth/src)
 
 humsynth_add_test(mjcf_export_test
@@ -58,13 +57,14 @@ target_compile_definitions(app_test PRIVATE
 target_link_libraries(app_test PRIVATE humsynth_test_support)  # SharedDir(), sanitizer skips
 add_dependencies(app_test humsynth)
 
-# The commands in-process: batch's plan, the staging folder, report.html.
+# The commands in-process: batch's plan, the heap set-up, the staging folder, report.html.
 humsynth_add_test(app_commands_test
   SOURCES
     app/batch_plan_test.cc
+    app/heap_test.cc
     app/run_report_test.cc
     app/staging_folder_test.cc
-  LIBS humsynth_commands humsynth_test_support tinyxml2::tinyxml2)
+  LIBS humsynth_commands humsynth_process humsynth_test_support tinyxml2::tinyxml2)
 
 # MuJoCo 3.x: the exported avatar and scene load in MuJoCo 3.3.8 (the npm package mujoco-js, a
 # WebAssembly build, under Node) and agree with 2.2.2. scripts/setup.sh installs the package into

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace humsynth::mjcf {
+namespace humsynth::mjcf_export {
 namespace {
 
 // de Leva (1996), Table 4, males: mass % of body mass, centre of mass % of the segment length
@@ -86,4 +86,4 @@ const SegmentInertia* DeLevaSegmentInertia(std::string_view segment) {
   return nullptr;
 }
 
-}  // namespace humsynth::mjcf
+}  // namespace humsynth::mjcf_export

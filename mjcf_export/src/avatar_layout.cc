@@ -1,14 +1,14 @@
 #include "internal/avatar_layout.h"
 
 #include <humsynth/mjcf_export/anthropometry.h>
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/base/input_error.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
 
-namespace humsynth::mjcf::internal {
+namespace humsynth::mjcf_export::internal {
 namespace {
 
 using synth::DualQuaterniond;
@@ -110,7 +110,7 @@ class Validator {
         Fail(axis + " " + Vec(j.axes[k]) + " is not a unit vector");
       }
     }
-    const std::vector<std::string> hinges = j.joint().hingeNames();
+    const std::vector<std::string> hinges = j.joint().HingeNames();
     for (const synth::HingeRange& r : j.hinge_ranges) {
       const std::string range = name + ": hinge range '" + r.hinge + "'";
       bool known = false;
@@ -411,7 +411,7 @@ void AddHinges(const AvatarOptions& options, Tree& tree) {
     for (std::size_t k = 0; k < subtree.size(); ++k) {
       for (int c : bodies[subtree[k]].children) subtree.push_back(c);
     }
-    const std::vector<std::string> names = joint->joint().hingeNames();
+    const std::vector<std::string> names = joint->joint().HingeNames();
     for (std::size_t h = 0; h < names.size(); ++h) {
       AvatarHinge hinge;
       hinge.name = names[h];
@@ -448,9 +448,9 @@ AvatarLayout LayOutAvatar(const synth::Skeleton& skeleton, const AvatarOptions& 
   return std::move(tree.layout);
 }
 
-}  // namespace humsynth::mjcf::internal
+}  // namespace humsynth::mjcf_export::internal
 
-namespace humsynth::mjcf {
+namespace humsynth::mjcf_export {
 
 void AvatarOptions::Validate() const {
   auto fail = [](const std::string& what) { throw InputError("avatar: " + what); };
@@ -480,4 +480,4 @@ void AvatarOptions::Validate() const {
   if (model_name.empty()) fail("the model name is empty");
 }
 
-}  // namespace humsynth::mjcf
+}  // namespace humsynth::mjcf_export

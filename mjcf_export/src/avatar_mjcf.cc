@@ -1,6 +1,6 @@
 #include <humsynth/mjcf_export/avatar_mjcf.h>
 #include <humsynth/mjcf_export/chain_mjcf.h>
-#include <humsynth/synth/atomic_file.h>
+#include <humsynth/synth/base/atomic_file.h>
 #include <tinyxml2.h>
 
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include "internal/avatar_layout.h"
 
-namespace humsynth::mjcf {
+namespace humsynth::mjcf_export {
 namespace {
 
 using internal::AvatarBody;
@@ -249,4 +249,4 @@ void WriteAvatar(const std::string& path, const synth::Skeleton& skeleton,
   synth::WriteFileAtomically(path, AvatarToMjcf(skeleton, options));
 }
 
-}  // namespace humsynth::mjcf
+}  // namespace humsynth::mjcf_export

@@ -1,11 +1,11 @@
 #include <humsynth/mjcf_export/chain_mjcf.h>
-#include <humsynth/synth/number_format.h>
+#include <humsynth/synth/base/number_format.h>
 #include <tinyxml2.h>
 
 #include <cmath>
 #include <stdexcept>
 
-namespace humsynth::mjcf {
+namespace humsynth::mjcf_export {
 namespace {
 
 std::string FormatVector(const Eigen::Vector3d& v) {
@@ -58,7 +58,7 @@ std::string ChainToMjcf(const synth::Chain& chain, const ChainMjcfOptions& optio
     body->SetAttribute("name", link.c_str());
     body->SetAttribute("pos", FormatVector(joint.center - parent_origin).c_str());
 
-    const std::vector<std::string> hinges = joint.hingeNames();
+    const std::vector<std::string> hinges = joint.HingeNames();
     for (std::size_t h = 0; h < hinges.size(); ++h) {
       tinyxml2::XMLElement* hinge = body->InsertNewChildElement("joint");
       hinge->SetAttribute("name", hinges[h].c_str());
@@ -93,4 +93,4 @@ std::string ChainToMjcf(const synth::Chain& chain, const ChainMjcfOptions& optio
   return printer.CStr();
 }
 
-}  // namespace humsynth::mjcf
+}  // namespace humsynth::mjcf_export

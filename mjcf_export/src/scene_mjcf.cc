@@ -1,5 +1,5 @@
 #include <humsynth/mjcf_export/scene_mjcf.h>
-#include <humsynth/synth/atomic_file.h>
+#include <humsynth/synth/base/atomic_file.h>
 #include <tinyxml2.h>
 
 #include <filesystem>
@@ -7,7 +7,7 @@
 
 #include "internal/embedded_scene.h"
 
-namespace humsynth::mjcf {
+namespace humsynth::mjcf_export {
 
 std::string SceneMjcf(const std::string& avatar_file) {
   if (avatar_file.empty()) throw std::invalid_argument("SceneMjcf: empty avatar file name");
@@ -31,4 +31,4 @@ std::string WriteScene(const std::string& dir, const std::string& avatar_file) {
   return path;
 }
 
-}  // namespace humsynth::mjcf
+}  // namespace humsynth::mjcf_export

@@ -8,9 +8,9 @@ std::vector<synth::DualQuaterniond> MujocoLinkPoses(const mjModel& model, mjData
                                                     const synth::Chain& chain,
                                                     const std::vector<std::string>& link_names,
                                                     const std::vector<double>& angles) {
-  if (static_cast<int>(angles.size()) != chain.dof()) {
+  if (static_cast<int>(angles.size()) != chain.Dof()) {
     throw std::invalid_argument("chain '" + chain.name + "': expected " +
-                                std::to_string(chain.dof()) + " angles, got " +
+                                std::to_string(chain.Dof()) + " angles, got " +
                                 std::to_string(angles.size()));
   }
   if (link_names.size() != chain.joints.size()) {
@@ -21,7 +21,7 @@ std::vector<synth::DualQuaterniond> MujocoLinkPoses(const mjModel& model, mjData
   mj_resetData(&model, &data);
   std::size_t next = 0;
   for (const synth::Joint& joint : chain.joints) {
-    for (const std::string& hinge : joint.hingeNames()) {
+    for (const std::string& hinge : joint.HingeNames()) {
       const int id = RequireId(model, mjOBJ_JOINT, hinge);
       data.qpos[model.jnt_qposadr[id]] = angles[next++];
     }

@@ -1,5 +1,5 @@
 #include <humsynth/sim/mujoco_model.h>
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/base/input_error.h>
 
 #include <cstring>
 #include <mutex>

@@ -1,7 +1,7 @@
 #include "internal/reference_motion.h"
 
 #include <humsynth/sim/mujoco_model.h>
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/base/input_error.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -35,7 +35,7 @@ ReferenceMotion::ReferenceMotion(const ReplayBinding& b, const mjModel& m, RootM
                                  mjData& scratch, std::vector<std::string>& notes)
     : nq_(m.nq), nv_(m.nv), root_qpos_(b.root_qpos), time_(b.trajectory.time_s) {
   const synth::Trajectory& t = b.trajectory;
-  const int n = t.frameCount();
+  const int n = t.FrameCount();
   const std::size_t hinges = t.hinges.size();
   qpos_.resize(static_cast<std::size_t>(n) * nq_);
   for (int f = 0; f < n; ++f) {
@@ -129,7 +129,7 @@ ReferenceMotion::ReferenceMotion(const ReplayBinding& b, const mjModel& m, RootM
 
 void ReferenceMotion::Sample(double t, int& cursor, mjtNum* qpos, mjtNum* qvel,
                              mjtNum* force) const {
-  const int n = frameCount();
+  const int n = FrameCount();
   if (n == 1 || t <= time_.front()) {
     cursor = 0;
     std::copy_n(&qpos_[0], nq_, qpos);

@@ -1,5 +1,5 @@
 #include <humsynth/sim/replay.h>
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/base/input_error.h>
 
 #include <algorithm>
 #include <cmath>
@@ -118,7 +118,7 @@ ReplayRun StartRun(const ReplayBinding& b, ReplayMode mode, const ReplayOptions&
 
 std::vector<TorqueSummary> InverseTorques(const ReplayBinding& b, const ReferenceMotion& ref) {
   internal::TorqueAccumulator torques(b.hinge_dof.size());
-  for (int f = 0; f < ref.frameCount(); ++f) {
+  for (int f = 0; f < ref.FrameCount(); ++f) {
     for (std::size_t h = 0; h < b.hinge_dof.size(); ++h)
       torques.Add(h, ref.force(f)[b.hinge_dof[h]]);
     torques.Count();
@@ -129,7 +129,7 @@ std::vector<TorqueSummary> InverseTorques(const ReplayBinding& b, const Referenc
 ReplayRun RunKinematic(const ReplayBinding& b, const ReplayOptions& options) {
   ReplayRun run = StartRun(b, ReplayMode::kKinematic, options);
   const synth::Trajectory& t = b.trajectory;
-  const int n = t.frameCount();
+  const int n = t.FrameCount();
   run.timestep_s = n >= 2 ? (t.time_s.back() - t.time_s.front()) / (n - 1) : 0.0;
   ModelPtr m = ModelFor(*b.model, options);
   DataPtr d = MakeData(*m);
@@ -188,7 +188,7 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
   std::vector<mjtNum> qpos_ref(m->nq), qvel_ref(m->nv), force_ref(m->nv);
   int cursor = 0;
   const double t0 = ref.time(0);
-  const double t_end = ref.time(ref.frameCount() - 1);
+  const double t_end = ref.time(ref.FrameCount() - 1);
   const double dt = m->opt.timestep;
   const long step_count = static_cast<long>(std::ceil((t_end - t0) / dt - 1e-9));
 
@@ -244,7 +244,7 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
     // Sites are read only at the steps either side of a frame time. Euler's mj_step leaves the
     // kinematics of the state at t in d (its forward pass precedes the integration), so they come
     // free with the step; other integrators, and the last time, which has no step, need their own.
-    const bool wanted = frame < ref.frameCount() && ref.time(frame) <= t + dt + 1e-12;
+    const bool wanted = frame < ref.FrameCount() && ref.time(frame) <= t + dt + 1e-12;
     const bool after_step = euler && step < step_count;
     if (wanted && !after_step) {
       mj_kinematics(m, d);
@@ -266,7 +266,7 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
     if (wanted && before.empty()) before = now;
 
     // Frames in (t_before, t], between the sites of the two steps around them.
-    while (frame < ref.frameCount() && ref.time(frame) <= t + 1e-12) {
+    while (frame < ref.FrameCount() && ref.time(frame) <= t + 1e-12) {
       const double span = t - t_before;
       const double alpha =
           span > 0 ? std::clamp((ref.time(frame) - t_before) / span, 0.0, 1.0) : 1.0;
@@ -300,7 +300,7 @@ ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
                         " s; frames after it are not compared");
     // Frames never reached count as not compared, so every run has a row per frame.
     const double nan = std::nan("");
-    for (; frame < ref.frameCount(); ++frame) {
+    for (; frame < ref.FrameCount(); ++frame) {
       run.time_s.push_back(ref.time(frame));
       run.errors.insert(run.errors.end(), b.targets.size(), {nan, nan, nan});
     }

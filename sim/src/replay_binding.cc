@@ -1,7 +1,7 @@
 #include "internal/replay_binding.h"
 
-#include <humsynth/synth/body_model.h>
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/model/body_model.h>
+#include <humsynth/synth/base/input_error.h>
 
 #include <cmath>
 #include <set>
@@ -170,13 +170,13 @@ void BindSites(ReplayBinding& b) {
 
 void CheckFrames(const ReplayBinding& b) {
   const synth::Trajectory& t = b.trajectory;
-  if (t.frameCount() == 0) throw InputError(b.files.trajectory + ": no frames");
-  if (b.segments.frame_count != t.frameCount()) {
-    throw InputError(b.files.trajectory + " has " + std::to_string(t.frameCount()) +
+  if (t.FrameCount() == 0) throw InputError(b.files.trajectory + ": no frames");
+  if (b.segments.frame_count != t.FrameCount()) {
+    throw InputError(b.files.trajectory + " has " + std::to_string(t.FrameCount()) +
                      " frames but " + b.files.segments + " has " +
                      std::to_string(b.segments.frame_count) + ": they must come from one capture");
   }
-  const int n_frames = t.frameCount();
+  const int n_frames = t.FrameCount();
   if (n_frames >= 2 && b.segments.rate_hz > 0) {
     // Both files write time = frame / rate, so their spans agree to rounding.
     const double span = t.time_s.back() - t.time_s.front();
@@ -188,7 +188,7 @@ void CheckFrames(const ReplayBinding& b) {
     }
   }
   const std::size_t n = t.hinges.size();
-  for (int f = 0; f < t.frameCount(); ++f) {
+  for (int f = 0; f < t.FrameCount(); ++f) {
     for (std::size_t h = 0; h < n; ++h) {
       if (!std::isfinite(t.angles[f * n + h])) {
         // Caught here: a NaN in ctrl makes MuJoCo zero every control, silently.

@@ -1,6 +1,6 @@
 #include <humsynth/sim/replay.h>
-#include <humsynth/synth/atomic_file.h>
-#include <humsynth/synth/number_format.h>
+#include <humsynth/synth/base/atomic_file.h>
+#include <humsynth/synth/base/number_format.h>
 
 #include <cmath>
 #include <filesystem>

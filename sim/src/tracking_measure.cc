@@ -31,9 +31,9 @@ struct Pool {
     std::nth_element(position.begin(), position.begin() + rank, position.end());
     s.pos_p95_m = position[rank];
     s.pos_max_m = *std::max_element(position.begin(), position.end());
-    s.rot_rms_rad = rotation.rms();
+    s.rot_rms_rad = rotation.Rms();
     s.rot_max_rad = rotation.max();
-    s.dq_rms = dq.rms();
+    s.dq_rms = dq.Rms();
     return s;
   }
 };

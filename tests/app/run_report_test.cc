@@ -4,8 +4,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <humsynth/synth/atomic_file.h>
-#include <humsynth/synth/performer.h>
+#include <humsynth/synth/base/atomic_file.h>
+#include <humsynth/synth/synthetic/performer.h>
 #include <tinyxml2.h>
 #include <unistd.h>
 

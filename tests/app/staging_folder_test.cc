@@ -4,8 +4,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <humsynth/synth/atomic_file.h>
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/base/atomic_file.h>
+#include <humsynth/synth/base/input_error.h>
 #include <sys/wait.h>
 #include <unistd.h>
 

@@ -6,10 +6,10 @@
 #include <humsynth/mjcf_export/anthropometry.h>
 #include <humsynth/mjcf_export/avatar_mjcf.h>
 #include <humsynth/mjcf_export/scene_mjcf.h>
-#include <humsynth/synth/atomic_file.h>
-#include <humsynth/synth/body_model.h>
-#include <humsynth/synth/input_error.h>
-#include <humsynth/synth/performer.h>
+#include <humsynth/synth/base/atomic_file.h>
+#include <humsynth/synth/model/body_model.h>
+#include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/synthetic/performer.h>
 #include <tinyxml2.h>
 
 #include <algorithm>
@@ -22,7 +22,7 @@
 #include "mjcf_export/mjcf_test_support.h"
 #include "support/test_support.h"
 
-namespace humsynth::mjcf {
+namespace humsynth::mjcf_export {
 namespace {
 
 using synth::Skeleton;
@@ -115,7 +115,7 @@ TEST(AvatarToMjcf, WritesDesignsElementsAndNoOptions) {
   const tinyxml2::XMLElement* thorax = FindNamed(pelvis, "body", "thorax");
   ASSERT_NE(thorax, nullptr);
   EXPECT_EQ(thorax->FirstChildElement("joint"), nullptr);
-  for (const std::string& hinge : Truth().hingeNames()) {
+  for (const std::string& hinge : Truth().HingeNames()) {
     const tinyxml2::XMLElement* position = FindNamed(root, "position", hinge);
     ASSERT_NE(position, nullptr) << hinge;
     EXPECT_STREQ(position->Attribute("joint"), hinge.c_str());
@@ -271,4 +271,4 @@ TEST(SceneMjcf, IncludesTheNamedAvatarAndHasAFloorAndLight) {
 }
 
 }  // namespace
-}  // namespace humsynth::mjcf
+}  // namespace humsynth::mjcf_export

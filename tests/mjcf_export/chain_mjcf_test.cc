@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 #include <humsynth/mjcf_export/chain_mjcf.h>
-#include <humsynth/synth/example_chains.h>
+#include <humsynth/synth/model/example_chains.h>
 #include <tinyxml2.h>
 
 #include <cmath>
@@ -12,7 +12,7 @@
 #include "mjcf_export/mjcf_test_support.h"
 #include "support/test_support.h"
 
-namespace humsynth::mjcf {
+namespace humsynth::mjcf_export {
 namespace {
 
 Eigen::Vector3d ParseVector(const char* text) {
@@ -55,7 +55,7 @@ TEST(ChainToMjcf, WritesTheChainAsNestedBodiesWithItsHinges) {
     const tinyxml2::XMLElement* hinge = body->FirstChildElement("joint");
     for (std::size_t k = 0; k < joint.axes.size(); ++k) {
       ASSERT_NE(hinge, nullptr);
-      EXPECT_EQ(std::string(hinge->Attribute("name")), joint.hingeNames()[k]);
+      EXPECT_EQ(std::string(hinge->Attribute("name")), joint.HingeNames()[k]);
       EXPECT_STREQ(hinge->Attribute("type"), "hinge");
       EXPECT_EQ(ParseVector(hinge->Attribute("axis")), joint.axes[k]);
       hinge = hinge->NextSiblingElement("joint");
@@ -89,4 +89,4 @@ TEST(ChainToMjcf, RefusesNonFiniteGeometry) {
 }
 
 }  // namespace
-}  // namespace humsynth::mjcf
+}  // namespace humsynth::mjcf_export

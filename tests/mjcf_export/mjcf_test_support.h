@@ -7,7 +7,7 @@
 
 #include <string>
 
-namespace humsynth::mjcf {
+namespace humsynth::mjcf_export {
 
 /// The `<mujoco>` element of `xml`, parsed into `doc`, after checking the compiler settings every
 /// humsynth MJCF file carries (angles in radians, autolimits: read alike by MuJoCo 2.2.2 and
@@ -27,4 +27,4 @@ inline const tinyxml2::XMLElement* ParseMujocoRoot(const std::string& xml,
   return root;
 }
 
-}  // namespace humsynth::mjcf
+}  // namespace humsynth::mjcf_export

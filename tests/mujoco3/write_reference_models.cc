@@ -9,8 +9,8 @@
 #include <humsynth/mjcf_export/avatar_mjcf.h>
 #include <humsynth/mjcf_export/scene_mjcf.h>
 #include <humsynth/sim/mujoco_model.h>
-#include <humsynth/synth/atomic_file.h>
-#include <humsynth/synth/performer.h>
+#include <humsynth/synth/base/atomic_file.h>
+#include <humsynth/synth/synthetic/performer.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -80,8 +80,8 @@ int main(int argc, char** argv) {
          {std::pair{"whole", truth}, std::pair{"legs", Legs(truth)}}) {
       const std::filesystem::path dir = std::filesystem::path(argv[1]) / name;
       std::filesystem::create_directories(dir);
-      humsynth::mjcf::WriteAvatar((dir / "avatar.xml").string(), skeleton);
-      humsynth::mjcf::WriteScene(dir.string());
+      humsynth::mjcf_export::WriteAvatar((dir / "avatar.xml").string(), skeleton);
+      humsynth::mjcf_export::WriteScene(dir.string());
       reference["models"].push_back(Describe((dir / "avatar.xml").string()));
       reference["models"].push_back(Describe((dir / "scene.xml").string()));
     }

@@ -35,7 +35,7 @@ run("cmake --install" "${CMAKE_COMMAND}" --install "${HUMSYNTH_BUILD_DIR}" --pre
 
 # What a user of the package needs is there, and nothing of the build's insides.
 foreach(file
-    include/humsynth/synth/dual_quaternion.h include/humsynth/mjcf_export/chain_mjcf.h
+    include/humsynth/synth/math/dual_quaternion.h include/humsynth/mjcf_export/chain_mjcf.h
     include/humsynth/sim/mujoco_model.h bin/humsynth)
   if(NOT EXISTS "${prefix}/${file}")
     message(FATAL_ERROR "not installed: ${file}")

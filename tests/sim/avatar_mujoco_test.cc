@@ -6,8 +6,8 @@
 #include <humsynth/mjcf_export/anthropometry.h>
 #include <humsynth/mjcf_export/avatar_mjcf.h>
 #include <humsynth/mjcf_export/scene_mjcf.h>
-#include <humsynth/synth/error_metric.h>
-#include <humsynth/synth/performer.h>
+#include <humsynth/synth/math/error_metric.h>
+#include <humsynth/synth/synthetic/performer.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -64,8 +64,8 @@ Skeleton LowerBody() {
   return s;
 }
 
-ModelPtr Load(const Skeleton& skeleton, const mjcf::AvatarOptions& options = {}) {
-  return LoadModelFromString(mjcf::AvatarToMjcf(skeleton, options), "avatar.xml");
+ModelPtr Load(const Skeleton& skeleton, const mjcf_export::AvatarOptions& options = {}) {
+  return LoadModelFromString(mjcf_export::AvatarToMjcf(skeleton, options), "avatar.xml");
 }
 
 Eigen::Vector3d Vec3(const mjtNum* p) { return {p[0], p[1], p[2]}; }
@@ -84,10 +84,10 @@ void ExpectDesignedObjects(const mjModel& m, const Skeleton& skeleton) {
   const int segments = static_cast<int>(skeleton.segments.size());
   const int ends = static_cast<int>(ChainEnds(skeleton).size());
   EXPECT_EQ(m.nbody, segments + 1);       // + world
-  EXPECT_EQ(m.njnt, skeleton.dof() + 1);  // + root
-  EXPECT_EQ(m.nq, skeleton.dof() + 7);
-  EXPECT_EQ(m.nv, skeleton.dof() + 6);
-  EXPECT_EQ(m.nu, skeleton.dof());
+  EXPECT_EQ(m.njnt, skeleton.Dof() + 1);  // + root
+  EXPECT_EQ(m.nq, skeleton.Dof() + 7);
+  EXPECT_EQ(m.nv, skeleton.Dof() + 6);
+  EXPECT_EQ(m.nu, skeleton.Dof());
   EXPECT_EQ(m.nsite, segments + ends);
   EXPECT_EQ(m.nsensor, 2 * (segments + ends));
   EXPECT_EQ(m.nkey, 1);
@@ -103,7 +103,7 @@ void ExpectDesignedObjects(const mjModel& m, const Skeleton& skeleton) {
   }
   for (const std::string& end : ChainEnds(skeleton)) RequireId(m, mjOBJ_SITE, end);
   // MuJoCo's hinge order is trajectory.csv's column order, and each has its servo.
-  const std::vector<std::string> hinges = skeleton.hingeNames();
+  const std::vector<std::string> hinges = skeleton.HingeNames();
   for (std::size_t k = 0; k < hinges.size(); ++k) {
     const int joint = RequireId(m, mjOBJ_JOINT, hinges[k]);
     EXPECT_EQ(m.jnt_type[joint], mjJNT_HINGE);
@@ -169,7 +169,7 @@ void ExpectReferencePose(const mjModel& m, const mjData& d, const Skeleton& skel
     const Eigen::Quaterniond q(d.xquat[4 * body], d.xquat[4 * body + 1], d.xquat[4 * body + 2],
                                d.xquat[4 * body + 3]);
     EXPECT_LE(q.angularDistance(Eigen::Quaterniond::Identity()), kKinematicsTol) << j.child;
-    const std::vector<std::string> hinges = j.joint().hingeNames();
+    const std::vector<std::string> hinges = j.joint().HingeNames();
     for (std::size_t h = 0; h < hinges.size(); ++h) {
       const int joint = RequireId(m, mjOBJ_JOINT, hinges[h]);
       EXPECT_TRUE(MatrixNear(Vec3(d.xaxis + 3 * joint), j.axes[h], kKinematicsTol)) << hinges[h];
@@ -216,7 +216,7 @@ TEST_F(Avatar, RotatedFrameSitesIncludingThePelvisAreKept) {
   for (const auto& j : s.joints) {
     const int body = RequireId(*m, mjOBJ_BODY, j.child);
     EXPECT_TRUE(MatrixNear(Vec3(d->xpos + 3 * body), j.center, kKinematicsTol)) << j.child;
-    const std::vector<std::string> hinges = j.joint().hingeNames();
+    const std::vector<std::string> hinges = j.joint().HingeNames();
     for (std::size_t h = 0; h < hinges.size(); ++h) {
       const int joint = RequireId(*m, mjOBJ_JOINT, hinges[h]);
       EXPECT_TRUE(MatrixNear(Vec3(d->xaxis + 3 * joint), j.axes[h], kKinematicsTol)) << hinges[h];
@@ -234,8 +234,8 @@ std::map<std::string, DualQuaterniond> SegmentDisplacements(const Skeleton& s,
   moved[s.segments[0].name] = root * s.frame_sites.at(s.segments[0].name).inverse();
   std::size_t next = 0;
   for (const auto& j : s.joints) {
-    moved[j.child] = moved.at(j.parent) * j.joint().displacement(&angles[next]);
-    next += j.joint().dof();
+    moved[j.child] = moved.at(j.parent) * j.joint().Displacement(&angles[next]);
+    next += j.joint().Dof();
   }
   return moved;
 }
@@ -252,7 +252,7 @@ TEST_F(Avatar, MujocoPosesEqualTheSkeletonsKinematicsAtRandomPoses) {
   humsynth::testing::Sampler sampler;
   for (int trial = 0; trial < 20; ++trial) {
     const DualQuaterniond root = sampler.Displacement();
-    std::vector<double> angles(s.dof());
+    std::vector<double> angles(s.Dof());
     for (double& a : angles) a = sampler.Uniform(-1.5, 1.5);
     const Eigen::Vector3d p = root.translation();
     const Eigen::Quaterniond& q = root.rotation();
@@ -300,14 +300,14 @@ TEST_F(Avatar, SensorsReadTheSitePoses) {
 
 TEST_F(Avatar, TotalMassIsTheOptionsMassAndEachSegmentHasDeLevasShare) {
   for (const double mass : {70.0, 52.5, 104.0}) {
-    mjcf::AvatarOptions options;
+    mjcf_export::AvatarOptions options;
     options.mass_kg = mass;
     ModelPtr m = Load(Truth(), options);
     // A sum of 15 products, each with one rounding: relative 1e-14 is far above that.
     EXPECT_NEAR(mj_getTotalmass(m.get()), mass, 1e-14 * mass);
     for (const auto& s : Truth().segments) {
       const int body = RequireId(*m, mjOBJ_BODY, s.name);
-      EXPECT_DOUBLE_EQ(m->body_mass[body], mass * mjcf::DeLevaSegmentInertia(s.name)->mass_fraction)
+      EXPECT_DOUBLE_EQ(m->body_mass[body], mass * mjcf_export::DeLevaSegmentInertia(s.name)->mass_fraction)
           << s.name;
     }
   }
@@ -315,13 +315,13 @@ TEST_F(Avatar, TotalMassIsTheOptionsMassAndEachSegmentHasDeLevasShare) {
   ModelPtr legs = Load(LowerBody());
   double share = 0.0;
   for (const auto& s : LowerBody().segments)
-    share += mjcf::DeLevaSegmentInertia(s.name)->mass_fraction;
+    share += mjcf_export::DeLevaSegmentInertia(s.name)->mass_fraction;
   EXPECT_NEAR(mj_getTotalmass(legs.get()), 70.0 * share, 1e-12);
   EXPECT_LT(mj_getTotalmass(legs.get()), 45.0);
 }
 
 TEST_F(Avatar, ServoGainsAreTheMassMatrixDiagonalTimesOmegaSquared) {
-  const mjcf::AvatarOptions options;
+  const mjcf_export::AvatarOptions options;
   ModelPtr m = Load(Truth(), options);
   DataPtr d = MakeData(*m);
   mj_forward(m.get(), d.get());
@@ -360,14 +360,14 @@ TEST_F(Avatar, ServoGainsAreTheMassMatrixDiagonalTimesOmegaSquared) {
 TEST_F(Avatar, ServoHoldsTheReferencePoseUnderGravityWithTheRootFixed) {
   // Without its free joint the pelvis is welded to the world (resetting a free root each step
   // would not do: the body would be in free fall, where gravity bends no joint).
-  std::string xml = mjcf::AvatarToMjcf(Truth());
+  std::string xml = mjcf_export::AvatarToMjcf(Truth());
   const std::string free = "<joint name=\"root\" type=\"free\"/>";
   ASSERT_NE(xml.find(free), std::string::npos);
   xml.erase(xml.find(free), free.size());
   const std::size_t key = xml.find("<keyframe>");
   xml.erase(key, xml.find("</keyframe>") + 11 - key);
   ModelPtr m = LoadModelFromString(xml, "fixed_avatar.xml");
-  ASSERT_EQ(m->nq, Truth().dof());
+  ASSERT_EQ(m->nq, Truth().Dof());
   DataPtr d = MakeData(*m);
   double worst = 0.0;
   for (int step = 0; step < 500; ++step) {  // 1 s at the 2 ms default
@@ -386,7 +386,7 @@ TEST_F(Avatar, ServoHoldsTheReferencePoseUnderGravityWithTheRootFixed) {
 
 TEST_F(Avatar, KeyframeQposHasNqEntries) {
   for (const Skeleton& s : {Truth(), LowerBody()}) {
-    const std::string xml = mjcf::AvatarToMjcf(s);
+    const std::string xml = mjcf_export::AvatarToMjcf(s);
     const std::size_t at = xml.find("qpos=\"");
     ASSERT_NE(at, std::string::npos);
     std::istringstream numbers(xml.substr(at + 6, xml.find('"', at + 6) - at - 6));
@@ -394,7 +394,7 @@ TEST_F(Avatar, KeyframeQposHasNqEntries) {
     for (double v; numbers >> v;) ++count;
     ModelPtr m = LoadModelFromString(xml, "avatar.xml");
     EXPECT_EQ(count, m->nq);
-    EXPECT_EQ(count, 7 + s.dof());
+    EXPECT_EQ(count, 7 + s.Dof());
   }
 }
 
@@ -403,8 +403,8 @@ TEST_F(Avatar, SceneOpensTheAvatarBesideItAndOnlyTheFloorIsTouched) {
       std::filesystem::temp_directory_path() / "humsynth_avatar_scene_test";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  mjcf::WriteAvatar((dir / "avatar.xml").string(), Truth());
-  const std::string scene = mjcf::WriteScene(dir.string());
+  mjcf_export::WriteAvatar((dir / "avatar.xml").string(), Truth());
+  const std::string scene = mjcf_export::WriteScene(dir.string());
   EXPECT_EQ(scene, (dir / "scene.xml").string());
   ModelPtr m = LoadModelFromFile(scene);
   ExpectDesignedObjects(*m, Truth());
@@ -450,7 +450,7 @@ TEST_F(Avatar, NoCapsuleReachesBelowTheFloorAtTheReference) {
       options.seed = seed;
       options.frames = 2;
       const synth::Performer p = synth::GeneratePerformer(options);
-      ModelPtr m = LoadModelFromString(mjcf::AvatarToMjcf(p.truth), "avatar.xml");
+      ModelPtr m = LoadModelFromString(mjcf_export::AvatarToMjcf(p.truth), "avatar.xml");
       DataPtr d = MakeData(*m);
       mj_resetDataKeyframe(m.get(), d.get(), 0);
       mj_forward(m.get(), d.get());

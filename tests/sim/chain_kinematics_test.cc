@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 #include <humsynth/mjcf_export/chain_mjcf.h>
 #include <humsynth/sim/chain_kinematics.h>
-#include <humsynth/synth/error_metric.h>
-#include <humsynth/synth/example_chains.h>
+#include <humsynth/synth/math/error_metric.h>
+#include <humsynth/synth/model/example_chains.h>
 
 #include "mujoco_fixture.h"
 #include "support/test_support.h"
@@ -23,9 +23,9 @@ constexpr double kTol = 1e-12;
 
 TEST_F(ChainKinematics, ExportedChainLoadsWithMatchingStructure) {
   for (const synth::Chain& chain : {synth::ExampleLeftArm(), synth::ExampleLeftLeg()}) {
-    ModelPtr model = LoadModelFromString(mjcf::ChainToMjcf(chain), chain.name + ".xml");
+    ModelPtr model = LoadModelFromString(mjcf_export::ChainToMjcf(chain), chain.name + ".xml");
     EXPECT_EQ(model->nbody, static_cast<int>(chain.joints.size()) + 1);  // + world
-    EXPECT_EQ(model->njnt, chain.dof());
+    EXPECT_EQ(model->njnt, chain.Dof());
     EXPECT_EQ(model->nsite, static_cast<int>(chain.joints.size()) + 1);  // + chain_end
     Eigen::Vector3d parent = Eigen::Vector3d::Zero();
     for (std::size_t k = 0; k < chain.joints.size(); ++k) {
@@ -33,7 +33,7 @@ TEST_F(ChainKinematics, ExportedChainLoadsWithMatchingStructure) {
       const int body = RequireId(*model, mjOBJ_BODY, joint.name + "_link");
       const Eigen::Map<const Eigen::Vector3d> pos(model->body_pos + 3 * body);
       EXPECT_LE((pos - (joint.center - parent)).norm(), 1e-15) << joint.name;
-      const auto hinges = joint.hingeNames();
+      const auto hinges = joint.HingeNames();
       for (std::size_t h = 0; h < hinges.size(); ++h) {
         const int id = RequireId(*model, mjOBJ_JOINT, hinges[h]);
         EXPECT_EQ(model->jnt_bodyid[id], body);
@@ -49,11 +49,11 @@ TEST_F(ChainKinematics, ExportedChainLoadsWithMatchingStructure) {
 TEST_F(ChainKinematics, MujocoPosesEqualLinkDisplacements) {
   humsynth::testing::Sampler sampler;
   for (const synth::Chain& chain : {synth::ExampleLeftArm(), synth::ExampleLeftLeg()}) {
-    ModelPtr model = LoadModelFromString(mjcf::ChainToMjcf(chain), chain.name + ".xml");
+    ModelPtr model = LoadModelFromString(mjcf_export::ChainToMjcf(chain), chain.name + ".xml");
     DataPtr data = MakeData(*model);
-    const auto links = mjcf::ChainLinkNames(chain);
+    const auto links = mjcf_export::ChainLinkNames(chain);
     for (int i = 0; i < 100; ++i) {
-      std::vector<double> angles(chain.dof());
+      std::vector<double> angles(chain.Dof());
       for (double& a : angles) a = sampler.Uniform(-M_PI, M_PI);
       const auto expected = synth::LinkDisplacements(chain, DualQuaterniond::Identity(), angles);
       const auto actual = MujocoLinkPoses(*model, *data, chain, links, angles);
@@ -71,9 +71,9 @@ TEST_F(ChainKinematics, MujocoPosesEqualLinkDisplacements) {
 
 TEST_F(ChainKinematics, WrongSizesThrow) {
   const synth::Chain arm = synth::ExampleLeftArm();
-  ModelPtr model = LoadModelFromString(mjcf::ChainToMjcf(arm));
+  ModelPtr model = LoadModelFromString(mjcf_export::ChainToMjcf(arm));
   DataPtr data = MakeData(*model);
-  const auto links = mjcf::ChainLinkNames(arm);
+  const auto links = mjcf_export::ChainLinkNames(arm);
   EXPECT_THROW(MujocoLinkPoses(*model, *data, arm, links, std::vector<double>(5)),
                std::invalid_argument);
   EXPECT_THROW(MujocoLinkPoses(*model, *data, arm, {"a"}, std::vector<double>(6)),

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 #include <humsynth/mjcf_export/avatar_mjcf.h>
 #include <humsynth/sim/motion_pictures.h>
-#include <humsynth/synth/input_error.h>
-#include <humsynth/synth/performer.h>
+#include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/synthetic/performer.h>
 #include <stdlib.h>
 
 #include <set>
@@ -31,7 +31,7 @@ class MotionPicturesTest : public MujocoTest {
     options.frames = 20;
     options.seed = 3;
     performer_ = synth::GeneratePerformer(options);
-    model_ = LoadModelFromString(mjcf::AvatarToMjcf(performer_.truth), "avatar.xml");
+    model_ = LoadModelFromString(mjcf_export::AvatarToMjcf(performer_.truth), "avatar.xml");
   }
   // Small pictures: the checks need pixels, not detail, and llvmpipe is a CPU.
   static PictureOptions Small() {
@@ -114,9 +114,9 @@ TEST_F(MotionPicturesTest, BadTrajectoryIsTheReplaysInputError) {
   synth::Trajectory short_one = performer_.truth_trajectory;
   short_one.hinges.pop_back();
   short_one.angles.clear();
-  for (int f = 0; f < performer_.truth_trajectory.frameCount(); ++f)
+  for (int f = 0; f < performer_.truth_trajectory.FrameCount(); ++f)
     for (std::size_t h = 0; h < short_one.hinges.size(); ++h)
-      short_one.angles.push_back(performer_.truth_trajectory.angle(f, static_cast<int>(h)));
+      short_one.angles.push_back(performer_.truth_trajectory.Angle(f, static_cast<int>(h)));
   EXPECT_TRUE(ThrowsInputErrorWith(
       [&] { RenderMotionPictures(*model_, short_one, performer_.true_segments, Small()); },
       {"trajectory.csv"}));

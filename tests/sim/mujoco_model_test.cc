@@ -1,7 +1,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <humsynth/sim/mujoco_model.h>
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/base/input_error.h>
 
 #include <filesystem>
 #include <fstream>

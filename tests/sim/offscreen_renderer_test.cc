@@ -4,7 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <humsynth/sim/offscreen_renderer.h>
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/base/input_error.h>
 #include <stdlib.h>
 
 #include <cmath>

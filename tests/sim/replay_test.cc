@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 #include <humsynth/mjcf_export/avatar_mjcf.h>
 #include <humsynth/sim/replay.h>
-#include <humsynth/synth/input_error.h>
-#include <humsynth/synth/performer.h>
+#include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/synthetic/performer.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -31,7 +31,7 @@ synth::Performer MakePerformer(synth::PerformerMotion motion, int frames) {
 }
 
 ModelPtr Avatar(const synth::Skeleton& skeleton) {
-  return LoadModelFromString(mjcf::AvatarToMjcf(skeleton), "avatar.xml");
+  return LoadModelFromString(mjcf_export::AvatarToMjcf(skeleton), "avatar.xml");
 }
 
 const TrackingSummary& Summary(const ReplayRun& run, const std::string& name) {
@@ -79,7 +79,7 @@ TEST_F(Replay, KinematicErrorSeesAWrongAngle) {
   const std::size_t knee =
       std::find(wrong.hinges.begin(), wrong.hinges.end(), "knee_l_1") - wrong.hinges.begin();
   ASSERT_LT(knee, wrong.hinges.size());
-  for (int f = 0; f < wrong.frameCount(); ++f) wrong.angles[f * wrong.hinges.size() + knee] += 0.05;
+  for (int f = 0; f < wrong.FrameCount(); ++f) wrong.angles[f * wrong.hinges.size() + knee] += 0.05;
   const ModelPtr model = Avatar(p.truth);
   const ReplayRun run =
       Replayer(*model, wrong, p.true_segments).Run(ReplayMode::kKinematic, ReplayOptions{});
@@ -130,7 +130,7 @@ TEST_F(Replay, InverseTorquesOfAStillPoseAreGravity) {
   const synth::Performer p = MakePerformer(synth::PerformerMotion::kRom, 30);
   synth::Trajectory still = p.truth_trajectory;
   const std::size_t n = still.hinges.size();
-  for (int f = 0; f < still.frameCount(); ++f) {
+  for (int f = 0; f < still.FrameCount(); ++f) {
     std::copy_n(&p.truth_trajectory.angles[10 * n], n, &still.angles[f * n]);
   }
   const ModelPtr model = Avatar(p.truth);

@@ -4,8 +4,8 @@
 // both values when they fail.
 
 #include <gtest/gtest.h>
-#include <humsynth/synth/dual_quaternion.h>
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/math/dual_quaternion.h>
+#include <humsynth/synth/base/input_error.h>
 
 #include <Eigen/Geometry>
 #include <cmath>

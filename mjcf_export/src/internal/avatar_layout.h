@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace humsynth::mjcf::internal {
+namespace humsynth::mjcf_export::internal {
 
 struct AvatarHinge {
   std::string name;
@@ -57,4 +57,4 @@ struct AvatarLayout {
 /// avatar.
 AvatarLayout LayOutAvatar(const synth::Skeleton& skeleton, const AvatarOptions& options);
 
-}  // namespace humsynth::mjcf::internal
+}  // namespace humsynth::mjcf_export::internal

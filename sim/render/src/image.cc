@@ -1,5 +1,5 @@
 #include <humsynth/sim/image.h>
-#include <humsynth/synth/atomic_file.h>
+#include <humsynth/synth/base/atomic_file.h>
 #include <lodepng.h>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 #include <humsynth/sim/motion_pictures.h>
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/base/input_error.h>
 
 #include <algorithm>
 #include <cmath>
@@ -123,7 +123,7 @@ MotionPictures RenderMotionPictures(const mjModel& model, const synth::Trajector
   const mjModel& m = *binding.model;
   DataPtr scratch = MakeData(m);
   const internal::ReferenceMotion motion(binding, m, RootMode::kDriven, *scratch, result.notes);
-  const int n = motion.frameCount();
+  const int n = motion.FrameCount();
 
   const std::vector<int> moments = EvenlySpacedFrames(n, options.moments);
   const std::vector<int> strip = EvenlySpacedFrames(n, options.strip_frames);

@@ -1,6 +1,6 @@
 #include <humsynth/sim/mujoco_model.h>
 #include <humsynth/sim/offscreen_renderer.h>
-#include <humsynth/synth/input_error.h>
+#include <humsynth/synth/base/input_error.h>
 
 #include <algorithm>
 #include <cmath>

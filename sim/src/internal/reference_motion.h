@@ -22,7 +22,7 @@ class ReferenceMotion {
   ReferenceMotion(const ReplayBinding& binding, const mjModel& model, RootMode root,
                   mjData& scratch, std::vector<std::string>& notes);
 
-  int frameCount() const { return static_cast<int>(time_.size()); }
+  int FrameCount() const { return static_cast<int>(time_.size()); }
   double time(int frame) const { return time_[frame]; }
   const mjtNum* qpos(int frame) const { return &qpos_[frame * nq_]; }
   const mjtNum* qvel(int frame) const { return &qvel_[frame * nv_]; }

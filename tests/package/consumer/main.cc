@@ -6,11 +6,11 @@
 #include <humsynth/mjcf_export/chain_mjcf.h>
 #include <humsynth/sim/chain_kinematics.h>
 #include <humsynth/sim/mujoco_model.h>
-#include <humsynth/synth/dual_quaternion.h>
-#include <humsynth/synth/example_chains.h>
-#include <humsynth/synth/joint_estimate.h>
-#include <humsynth/synth/joint_models.h>
-#include <humsynth/synth/joint_synthesis.h>
+#include <humsynth/synth/math/dual_quaternion.h>
+#include <humsynth/synth/model/example_chains.h>
+#include <humsynth/synth/synthesis/joint_estimate.h>
+#include <humsynth/synth/model/joint_models.h>
+#include <humsynth/synth/synthesis/joint_synthesis.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -60,11 +60,11 @@ bool RevoluteJointIsSolved() {
 
 bool MujocoFollowsTheChain() {
   const synth::Chain arm = synth::ExampleLeftArm();
-  const std::string xml = humsynth::mjcf::ChainToMjcf(arm);
+  const std::string xml = humsynth::mjcf_export::ChainToMjcf(arm);
   humsynth::sim::ModelPtr model = humsynth::sim::LoadModelFromString(xml, "arm.xml");
   humsynth::sim::DataPtr data = humsynth::sim::MakeData(*model);
-  const std::vector<std::string> links = humsynth::mjcf::ChainLinkNames(arm);
-  std::vector<double> angles(arm.dof());
+  const std::vector<std::string> links = humsynth::mjcf_export::ChainLinkNames(arm);
+  std::vector<double> angles(arm.Dof());
   for (std::size_t k = 0; k < angles.size(); ++k) angles[k] = 0.1 * (k + 1);
   const std::vector<synth::DualQuaterniond> mujoco =
       humsynth::sim::MujocoLinkPoses(*model, *data, arm, links, angles);

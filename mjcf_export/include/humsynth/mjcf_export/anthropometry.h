@@ -20,7 +20,7 @@
 
 #include <string_view>
 
-namespace humsynth::mjcf {
+namespace humsynth::mjcf_export {
 
 /// One segment's inertial parameters, every length as a fraction of the segment's length from its
 /// proximal to its distal point (the table above).
@@ -38,4 +38,4 @@ struct SegmentInertia {
 /// other name. Left and right share their values. The 15 mass fractions sum to 1.
 const SegmentInertia* DeLevaSegmentInertia(std::string_view segment);
 
-}  // namespace humsynth::mjcf
+}  // namespace humsynth::mjcf_export

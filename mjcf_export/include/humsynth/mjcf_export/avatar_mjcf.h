@@ -5,14 +5,14 @@
 /// - `<compiler angle="radian" autolimits="true"/>`; no `<option>`: the timestep, integrator and
 ///   gravity are the replay's or the scene's to set.
 /// - Bodies named after the segments, nested as the skeleton's tree, children in the order of
-///   skeleton.joints, so MuJoCo's hinge order (qpos, dof, actuators) is skeleton.hingeNames()
+///   skeleton.joints, so MuJoCo's hinge order (qpos, dof, actuators) is skeleton.HingeNames()
 ///   whenever the joints are listed depth first, parents before children, as DefaultJoints() and
 ///   synthesis list them. Every body frame is world-aligned at the reference pose and sits at its
 ///   joint's centre (for an R joint: the centre synthesis reported on the hinge line), except the
 ///   root: the pelvis body's frame is the pelvis segment frame at the reference (`frame_sites`),
 ///   which is world-aligned too by DESIGN.md's definition, so the free joint `root`'s qpos is
 ///   trajectory.csv's root pose as it stands, frame by frame.
-/// - Hinges named by Joint::hingeNames() along the synthesized axes, through the joint centre;
+/// - Hinges named by Joint::HingeNames() along the synthesized axes, through the joint centre;
 ///   rigid joints give a child body with no joint. Each hinge's `range` is its observed range
 ///   (SkeletonJoint::hinge_ranges) widened by AvatarOptions::range_margin_rad on both sides;
 ///   hinges without an observed range get ±unobserved_range_rad.
@@ -46,11 +46,11 @@
 /// middle, so the default 2 reaches the segment's far end (top of the head, fingertips, toes).
 /// The chain-end sites are these distal points.
 
-#include <humsynth/synth/skeleton.h>
+#include <humsynth/synth/model/skeleton.h>
 
 #include <string>
 
-namespace humsynth::mjcf {
+namespace humsynth::mjcf_export {
 
 struct AvatarOptions {
   std::string model_name = "humsynth_avatar";
@@ -89,4 +89,4 @@ std::string AvatarToMjcf(const synth::Skeleton& skeleton, const AvatarOptions& o
 void WriteAvatar(const std::string& path, const synth::Skeleton& skeleton,
                  const AvatarOptions& options = {});
 
-}  // namespace humsynth::mjcf
+}  // namespace humsynth::mjcf_export

@@ -4,12 +4,12 @@
 /// MuJoCo, used by the self-check and by tests that compare MuJoCo's kinematics with the
 /// dual-quaternion chain of Eq. (6). The full avatar exporter builds on the same conventions.
 
-#include <humsynth/synth/joint_models.h>
+#include <humsynth/synth/model/joint_models.h>
 
 #include <string>
 #include <vector>
 
-namespace humsynth::mjcf {
+namespace humsynth::mjcf_export {
 
 /// Options for ChainToMjcf.
 struct ChainMjcfOptions {
@@ -22,7 +22,7 @@ struct ChainMjcfOptions {
 
 /// An MJCF document for `chain` fixed to the world. Every joint becomes a body at its centre
 /// (frames world-aligned at the reference configuration, as DESIGN.md fixes, so qpos = 0 is the
-/// reference pose), its hinges become `hinge` joints named by Joint::hingeNames() along the
+/// reference pose), its hinges become `hinge` joints named by Joint::HingeNames() along the
 /// synthesized axes, and every body has a site `<link>_frame` at its origin plus `chain_end` at the
 /// last body. Numbers are written with 17 significant digits so they round-trip a double.
 /// Throws std::invalid_argument for an empty chain or a wrong number of link names.
@@ -36,4 +36,4 @@ std::vector<std::string> ChainLinkNames(const synth::Chain& chain,
 /// infinity, which MuJoCo would load silently or with only a warning.
 std::string FormatNumber(double value);
 
-}  // namespace humsynth::mjcf
+}  // namespace humsynth::mjcf_export

@@ -6,7 +6,7 @@
 
 #include <string>
 
-namespace humsynth::mjcf {
+namespace humsynth::mjcf_export {
 
 /// scenes/avatar_scene.xml with its `<include file=…>` naming `avatar_file`, a path relative to
 /// the scene file (MuJoCo resolves includes from the including file's folder). Throws
@@ -16,4 +16,4 @@ std::string SceneMjcf(const std::string& avatar_file = "avatar.xml");
 /// Writes `dir`/scene.xml (SceneMjcf) whole or not at all; `dir` must exist. Returns its path.
 std::string WriteScene(const std::string& dir, const std::string& avatar_file = "avatar.xml");
 
-}  // namespace humsynth::mjcf
+}  // namespace humsynth::mjcf_export

@@ -3,14 +3,14 @@
 /// Forward kinematics of an exported chain in MuJoCo, to hold against the dual-quaternion chain.
 
 #include <humsynth/sim/mujoco_model.h>
-#include <humsynth/synth/joint_models.h>
+#include <humsynth/synth/model/joint_models.h>
 
 #include <string>
 #include <vector>
 
 namespace humsynth::sim {
 
-/// Sets every hinge of `chain` (looked up by Joint::hingeNames()) to `angles` (chain.dof()
+/// Sets every hinge of `chain` (looked up by Joint::HingeNames()) to `angles` (chain.Dof()
 /// values, in the order of synth::LinkDisplacements), runs mj_kinematics and returns the world pose
 /// of each site `<link>_frame`, one per joint. Sites were placed at the joint centres with
 /// world-aligned frames, so pose k equals LinkDisplacements(...)[k] · (translation to centre k).

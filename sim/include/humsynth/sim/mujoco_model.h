@@ -3,7 +3,7 @@
 /// Owning MuJoCo model and data, loading with clear errors, and MuJoCo's global error and warning
 /// handlers turned into C++ exceptions and a per-thread warning log.
 
-#include <humsynth/synth/dual_quaternion.h>
+#include <humsynth/synth/math/dual_quaternion.h>
 #include <mujoco/mujoco.h>
 
 #include <memory>

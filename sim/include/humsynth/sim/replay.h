@@ -15,9 +15,9 @@
 /// mocap weld) and poses are compared in the world.
 
 #include <humsynth/sim/mujoco_model.h>
-#include <humsynth/synth/error_metric.h>
-#include <humsynth/synth/segment_frames.h>
-#include <humsynth/synth/trajectory.h>
+#include <humsynth/synth/math/error_metric.h>
+#include <humsynth/synth/model/segment_frames.h>
+#include <humsynth/synth/model/trajectory.h>
 
 #include <functional>
 #include <map>

@@ -6,8 +6,8 @@
 
 #include <humsynth/sim/offscreen_renderer.h>
 #include <humsynth/sim/replay.h>
-#include <humsynth/synth/segment_frames.h>
-#include <humsynth/synth/trajectory.h>
+#include <humsynth/synth/model/segment_frames.h>
+#include <humsynth/synth/model/trajectory.h>
 
 #include <string>
 #include <vector>

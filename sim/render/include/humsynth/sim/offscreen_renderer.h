@@ -10,7 +10,7 @@
 
 #include <humsynth/sim/image.h>
 #include <humsynth/sim/mujoco_model.h>
-#include <humsynth/synth/dual_quaternion.h>
+#include <humsynth/synth/math/dual_quaternion.h>
 #include <mujoco/mujoco.h>
 
 #include <array>

@@ -1,0 +1,65 @@
+#pragma once
+
+/// Marker trajectories as a capture file holds them: the common result of every marker reader
+/// (C3D, TRC) and the input of segment framing.
+
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace humsynth::synth {
+
+/// What a stored 3D point is. C3D files from Vicon Plug-in Gait store model outputs (angles,
+/// forces, moments, powers, listed in POINT:ANGLES, …) and modelled segment points (PELO, LFEA,
+/// CentreOfMass, …) as points too; they are never markers.
+enum class PointType { kMarker, kAngle, kForce, kMoment, kPower, kScalar, kReaction, kModeled };
+
+/// Marker trajectories in metres, in the file's own axes (conversion to the Z-up world happens in
+/// segment framing). Missing samples are NaN in all three coordinates.
+struct MarkerCapture {
+  std::string path;    ///< the file read, for messages
+  std::string format;  ///< "C3D" or "TRC"
+  double rate_hz = 0.0;
+  int first_frame =
+      1;              ///< the number the file gives its first frame (C3D header word 4, TRC Frame#)
+  std::string units;  ///< the length unit the file declared ("mm", "cm", "m")
+  char up_axis =
+      'z';  ///< the file's usual up axis: 'z' for C3D, 'y' for TRC unless it says otherwise
+  /// One per stored point, as in the file with NUL padding and surrounding spaces removed (a
+  /// `Subject:` prefix is kept; MarkerLabel() strips it). Duplicates are kept.
+  std::vector<std::string> labels;
+  std::vector<PointType> types;  ///< same length as labels
+  /// Frame-major: positions[frame * labels.size() + point]. Metres; NaN where missing.
+  std::vector<Eigen::Vector3d> positions;
+  /// What the reader noticed and decided, in words a user can act on (e.g. "header says 499
+  /// frames, POINT:FRAMES says 500: read 499").
+  std::vector<std::string> notes;
+
+  int FrameCount() const {
+    return labels.empty() ? 0 : static_cast<int>(positions.size() / labels.size());
+  }
+  int PointCount() const { return static_cast<int>(labels.size()); }
+  const Eigen::Vector3d& position(int frame, int point) const {
+    return positions[static_cast<std::size_t>(frame) * labels.size() + point];
+  }
+  Eigen::Vector3d& position(int frame, int point) {
+    return positions[static_cast<std::size_t>(frame) * labels.size() + point];
+  }
+  bool Visible(int frame, int point) const { return !position(frame, point).hasNaN(); }
+  /// Index of the first marker (PointType::kMarker) whose MarkerLabel() equals `label`, or -1.
+  int MarkerIndex(std::string_view label) const;
+};
+
+/// `label` without a `Subject:` prefix (everything up to the last ':'), as marker sets name it.
+std::string_view MarkerLabel(std::string_view label);
+
+/// Marks Plug-in Gait's modelled points that no parameter lists (the segment origin and axis
+/// points `<L|R>?<segment><O|A|L|P>` such as PELO, LFEA, HEDP, and CentreOfMass*) as kModeled.
+void MarkPlugInGaitModeledPoints(MarkerCapture& capture);
+
+/// Reads a marker capture, choosing the reader by the file's extension (.c3d, .trc; any case).
+/// Throws InputError naming the file for unknown extensions and for malformed content.
+MarkerCapture ReadMarkerCapture(const std::string& path);
+
+}  // namespace humsynth::synth

@@ -1,0 +1,36 @@
+#pragma once
+
+/// The body of DESIGN.md: its 15 segments, their tree, and the paper's default joints.
+
+#include <humsynth/synth/model/joint_models.h>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace humsynth::synth {
+
+/// A segment and the segment it hangs from ("" for the root, the pelvis).
+struct SegmentDef {
+  std::string name;
+  std::string parent;
+};
+
+/// The 15 segments in DESIGN.md order, parents before children.
+const std::vector<SegmentDef>& Segments();
+
+/// Index of `name` in Segments(), or -1.
+int SegmentIndex(std::string_view name);
+
+/// A joint of the default topology: name, type, parent and child segment (DESIGN.md's table).
+struct JointDef {
+  std::string name;
+  JointType type;
+  std::string parent;
+  std::string child;
+};
+
+/// The paper's 13 joints plus the lumbar (rigid by default), parents before children.
+const std::vector<JointDef>& DefaultJoints();
+
+}  // namespace humsynth::synth

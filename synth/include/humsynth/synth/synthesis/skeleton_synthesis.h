@@ -1,0 +1,54 @@
+#pragma once
+
+/// The hierarchical synthesis of the whole skeleton (the paper's Sect. IV-C): every joint of the
+/// topology solved from its two segments' captured motion, chain by chain from the root, then the
+/// joint trajectories of every capture frame.
+
+#include <humsynth/synth/synthesis/joint_synthesis.h>
+#include <humsynth/synth/model/segment_frames.h>
+#include <humsynth/synth/model/skeleton.h>
+#include <humsynth/synth/model/topology.h>
+#include <humsynth/synth/model/trajectory.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace humsynth::synth {
+
+struct SynthesisOptions {
+  JointSynthesisOptions joint;
+  Topology topology;
+  /// Which frames the structure is fitted to: "all" (default), "even" (max_frames evenly spaced)
+  /// or "informative" (max_frames chosen greedily to spread the joint's rotations as far apart as
+  /// possible, so a long capture's quiet stretches cost nothing). Angles of every frame follow
+  /// by inverse kinematics on the fitted structure.
+  std::string frame_selection = "all";
+  int max_frames = 0;
+  /// The paper's repeated synthesis (end of Sect. IV-C): fit the structure on `repeats`
+  /// interleaved subsets of the selected frames and average the solutions; the spread between
+  /// them is reported.
+  int repeats = 1;
+
+  /// Throws InputError naming the bad option.
+  void Validate() const;
+};
+
+struct SynthesisResult {
+  Skeleton skeleton;
+  Trajectory trajectory;
+  std::vector<JointSolution> solutions;  ///< one per joint in skeleton.joints
+  /// Plain words: joints left out and why, frames interpolated.
+  std::vector<std::string> messages;
+  double seconds = 0.0;
+};
+
+/// Solves every joint whose two segments are tracked and whose parent segment is in the skeleton
+/// (the pelvis is the root; chains whose segments are missing are left out with a message, never
+/// invented). The trajectory covers every capture frame: angles where the joint's segments were
+/// tracked, linear interpolation across gaps (counted in the messages), the root pose NaN where
+/// the pelvis is untracked. Throws InputError when the pelvis is not tracked at all.
+SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames,
+                                   const SynthesisOptions& options = {});
+
+}  // namespace humsynth::synth

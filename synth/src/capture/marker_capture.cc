@@ -1,0 +1,53 @@
+#include <humsynth/synth/capture/marker_capture.h>
+
+#include <array>
+
+namespace humsynth::synth {
+
+std::string_view MarkerLabel(std::string_view label) {
+  const std::size_t colon = label.rfind(':');
+  return colon == std::string_view::npos ? label : label.substr(colon + 1);
+}
+
+int MarkerCapture::MarkerIndex(std::string_view label) const {
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (types[i] == PointType::kMarker && MarkerLabel(labels[i]) == label) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+void MarkPlugInGaitModeledPoints(MarkerCapture& capture) {
+  // Plug-in Gait's segment codes; each gets four points: origin, anterior, lateral, proximal.
+  // They come as a group, so a code counts only when its origin and anterior points are both
+  // there: a lone RCLA is a clavicle marker, RCLO+RCLA+… are the clavicle segment's points.
+  static constexpr std::array<std::string_view, 11> kSegments = {
+      "PEL", "FE", "TI", "FO", "TO", "HED", "CL", "TRX", "HU", "RA", "HN"};
+  auto code_of = [](std::string_view label) -> std::string_view {
+    if (label.size() < 3 || std::string_view("OALP").find(label.back()) == std::string_view::npos) {
+      return {};
+    }
+    std::string_view code = label.substr(0, label.size() - 1);
+    std::string_view body = code;
+    if ((body.front() == 'L' || body.front() == 'R') && body.size() > 2) body.remove_prefix(1);
+    for (std::string_view segment : kSegments) {
+      if (body == segment) return code;
+    }
+    return {};
+  };
+  auto has = [&](const std::string& label) { return capture.MarkerIndex(label) >= 0; };
+  std::vector<std::size_t> modeled;
+  for (std::size_t i = 0; i < capture.labels.size(); ++i) {
+    if (capture.types[i] != PointType::kMarker) continue;
+    const std::string_view label = MarkerLabel(capture.labels[i]);
+    const std::string_view code = code_of(label);
+    if (label.rfind("CentreOfMass", 0) == 0 ||
+        (!code.empty() && has(std::string(code) + "O") && has(std::string(code) + "A"))) {
+      modeled.push_back(i);
+    }
+  }
+  for (std::size_t i : modeled) capture.types[i] = PointType::kModeled;
+}
+
+}  // namespace humsynth::synth

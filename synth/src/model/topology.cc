@@ -1,0 +1,10 @@
+#include <humsynth/synth/model/topology.h>
+
+namespace humsynth::synth {
+
+JointType Topology::TypeOf(const JointDef& joint) const {
+  const auto it = types.find(joint.name);
+  return it == types.end() ? joint.type : it->second;
+}
+
+}  // namespace humsynth::synth

@@ -1,0 +1,336 @@
+#include <humsynth/synth/base/atomic_file.h>
+#include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/synthesis/joint_ik.h>
+#include <humsynth/synth/synthesis/joint_observability.h>
+#include <humsynth/synth/synthesis/skeleton_synthesis.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "synthesis/internal/reference_pose.h"
+#include "base/internal/text_format.h"
+
+namespace humsynth::synth {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Fills NaN runs of a series by linear interpolation between the nearest known values (held
+// constant before the first and after the last); returns how many values were filled.
+int Interpolate(std::vector<double>& series, std::size_t stride, std::size_t offset,
+                std::size_t count) {
+  int filled = 0;
+  std::size_t last = count;  // index of the last known value, count = none yet
+  for (std::size_t i = 0; i < count; ++i) {
+    const double v = series[i * stride + offset];
+    if (std::isnan(v)) continue;
+    const std::size_t from = last == count ? 0 : last + 1;
+    for (std::size_t j = from; j < i; ++j) {
+      const double a = last == count ? v : series[last * stride + offset];
+      const double t = last == count ? 1.0 : double(j - last) / double(i - last);
+      series[j * stride + offset] = a + t * (v - a);
+      ++filled;
+    }
+    last = i;
+  }
+  if (last != count) {
+    for (std::size_t j = last + 1; j < count; ++j) {
+      series[j * stride + offset] = series[last * stride + offset];
+      ++filled;
+    }
+  }
+  return filled;
+}
+
+// Indices of the samples the structure is fitted to.
+std::vector<std::size_t> SelectSamples(const JointMotion& motion, const SynthesisOptions& options) {
+  const std::size_t n = motion.relative.size();
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  const std::size_t k = static_cast<std::size_t>(options.max_frames);
+  if (options.frame_selection == "all" || k == 0 || k >= n) return all;
+  std::vector<std::size_t> chosen;
+  if (options.frame_selection == "even") {
+    for (std::size_t j = 0; j < k; ++j) chosen.push_back(j * (n - 1) / (k - 1 > 0 ? k - 1 : 1));
+    return chosen;
+  }
+  // "informative": farthest-point sampling in rotation, from the reference sample outwards.
+  std::vector<double> distance(n, std::numeric_limits<double>::infinity());
+  std::size_t next = 0;
+  for (std::size_t j = 0; j < k; ++j) {
+    chosen.push_back(next);
+    const Eigen::Quaterniond q = motion.relative[next].real();
+    std::size_t farthest = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = 1.0 - std::abs(q.coeffs().dot(motion.relative[i].real().coeffs()));
+      distance[i] = std::min(distance[i], d);
+      if (distance[i] > distance[farthest]) farthest = i;
+    }
+    next = farthest;
+  }
+  std::sort(chosen.begin(), chosen.end());
+  return chosen;
+}
+
+JointMotion Subset(const JointMotion& motion, const std::vector<std::size_t>& samples) {
+  JointMotion out;
+  out.parent_origin = motion.parent_origin;
+  out.child_origin = motion.child_origin;
+  out.reference_frame = motion.reference_frame;
+  for (std::size_t i : samples) {
+    out.frames.push_back(motion.frames[i]);
+    out.relative.push_back(motion.relative[i]);
+  }
+  return out;
+}
+
+// The structure fitted on `samples` (averaged over `repeats` interleaved subsets), with the
+// angles of every sample of `motion` by inverse kinematics unless the fit used them all.
+JointSolution FitJoint(const std::string& name, JointType type, const JointMotion& motion,
+                       const SynthesisOptions& options, std::vector<std::string>& notes) {
+  const std::vector<std::size_t> samples = SelectSamples(motion, options);
+  const int repeats =
+      std::max(1, std::min<int>(options.repeats, static_cast<int>(samples.size()) / 3));
+  if (samples.size() == motion.relative.size() && repeats == 1) {
+    // The start's structure from 400 samples at most: SolveJoint's own subset fit refines it
+    // from there (and past 400 samples fits 200–400 first), so more would only cost time.
+    constexpr std::size_t kStartSamples = 400;
+    return SolveJoint(name, type, motion, EstimateJoint(name, type, motion, kStartSamples),
+                      options.joint);
+  }
+  std::vector<JointSolution> solutions;
+  for (int r = 0; r < repeats; ++r) {
+    std::vector<std::size_t> group;
+    for (std::size_t j = r; j < samples.size(); j += repeats) group.push_back(samples[j]);
+    const JointMotion part = Subset(motion, group);
+    JointEstimate start = EstimateJoint(name, type, part);
+    // Every repeat keeps the first one's S triad so their angles and centres are comparable.
+    if (r > 0 && type == JointType::kSpherical) start.joint.axes = solutions[0].joint.axes;
+    solutions.push_back(SolveJoint(name, type, part, start, options.joint));
+  }
+  JointSolution out = solutions[0];
+  if (repeats > 1) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    std::vector<Eigen::Vector3d> axes(out.joint.axes.size(), Eigen::Vector3d::Zero());
+    for (const JointSolution& s : solutions) {
+      centre += s.joint.center;
+      for (std::size_t a = 0; a < axes.size(); ++a) {
+        const double sign = s.joint.axes[a].dot(solutions[0].joint.axes[a]) < 0 ? -1.0 : 1.0;
+        axes[a] += sign * s.joint.axes[a];
+      }
+    }
+    out.joint.center = centre / repeats;
+    double spread = 0.0;
+    for (const JointSolution& s : solutions)
+      spread += (s.joint.center - out.joint.center).squaredNorm();
+    if (type != JointType::kSpherical) {
+      for (std::size_t a = 0; a < axes.size(); ++a) out.joint.axes[a] = axes[a].normalized();
+      if (axes.size() == 2) {
+        out.joint.axes[1] =
+            (out.joint.axes[1] - out.joint.axes[1].dot(out.joint.axes[0]) * out.joint.axes[0])
+                .normalized();
+      }
+    }
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "%s: %d repeated syntheses averaged; their centres spread "
+                  "%.2f mm rms",
+                  name.c_str(), repeats, 1e3 * std::sqrt(spread / repeats));
+    notes.push_back(line);
+  }
+  // Angles of every frame on the final structure (inverse kinematics, continuous).
+  const int dof = out.joint.Dof();
+  JointIkOptions ik;
+  ik.dual_weight =
+      options.joint.translation_scale_m > 0 ? 1.0 / options.joint.translation_scale_m : 1.0;
+  const Eigen::Vector3d o =
+      options.joint.local_origin
+          ? Eigen::Vector3d(0.5 * (motion.parent_origin + motion.child_origin))
+          : Eigen::Vector3d::Zero();
+  out.frames = motion.frames;
+  out.angles.assign(motion.relative.size() * dof, 0.0);
+  ik.offset = out.child_offset;
+  for (std::size_t i = 0; dof > 0 && i < motion.relative.size(); ++i) {
+    SolveJointAngles(out.joint, motion.relative[i], i ? &out.angles[(i - 1) * dof] : nullptr,
+                     &out.angles[i * dof], ik, o);
+  }
+  out.errors = MeasureJointErrors(out.joint, out.angles, motion.relative, motion.child_origin,
+                                  out.child_offset);
+  out.ranges = ObservedRanges(out.joint, out.angles);
+  double seconds = 0.0;
+  for (const JointSolution& s : solutions) seconds += s.report.seconds;
+  out.report.seconds = seconds;
+  return out;
+}
+
+}  // namespace
+
+void SynthesisOptions::Validate() const {
+  joint.Validate();
+  if (frame_selection != "all" && frame_selection != "even" && frame_selection != "informative") {
+    throw InputError("--frames-used must be all, even or informative, got '" + frame_selection +
+                     "'");
+  }
+  if (max_frames < 0 || (frame_selection != "all" && max_frames > 0 && max_frames < 3)) {
+    throw InputError("--max-frames must be 0 (all) or at least 3, got " +
+                     std::to_string(max_frames));
+  }
+  if (repeats < 1) throw InputError("--repeats must be at least 1, got " + std::to_string(repeats));
+}
+
+
+SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  options.Validate();
+  SynthesisResult out;
+  if (!frames.find("pelvis")) {
+    throw InputError(frames.source +
+                     ": the pelvis is not tracked, and humsynth's skeleton hangs "
+                     "from it (the root); check the marker set's pelvis markers");
+  }
+  Skeleton& skeleton = out.skeleton;
+  skeleton.source = frames.source;
+  skeleton.reference_frame = frames.reference_frame;
+  skeleton.reference_time_s = frames.rate_hz > 0 ? frames.reference_frame / frames.rate_hz : 0.0;
+  skeleton.segments.push_back({"pelvis", ""});
+  // Each segment's captured-frame offset K_s in the world (P_s = D_s·K_s, with D_s the body's
+  // displacement): the pelvis' is the world's own definition; each child's follows from its
+  // joint's fit, K_c = K_p·J(θ*)·K, and turns its children's structure into the world.
+  std::map<std::string, DualQuaterniond> offsets{{"pelvis", DualQuaterniond::Identity()}};
+  auto add_site = [&](const std::string& segment) {
+    const SegmentTrack* track = frames.find(segment);
+    if (track->tracked[frames.reference_frame]) {
+      skeleton.frame_sites[segment] = offsets.at(segment) * track->pose[frames.reference_frame];
+    }
+  };
+  add_site("pelvis");
+  auto in_skeleton = [&](const std::string& segment) {
+    for (const SegmentDef& s : skeleton.segments) {
+      if (s.name == segment) return true;
+    }
+    return false;
+  };
+
+  // Parents come before children in DefaultJoints(), so each chain is solved from its base.
+  for (const JointDef& def : DefaultJoints()) {
+    if (!in_skeleton(def.parent)) {
+      if (frames.find(def.child)) {
+        out.messages.push_back(def.name + ": left out, its parent segment " + def.parent +
+                               " is not in the skeleton");
+      }
+      continue;
+    }
+    if (!frames.find(def.child)) {
+      out.messages.push_back(def.name + ": left out, " + def.child + " is not tracked");
+      continue;
+    }
+    const JointType type = options.topology.TypeOf(def);
+    const JointMotion motion = RelativeJointMotion(frames, def.parent, def.child);
+    if (std::string why = TooFewSamplesMessage(def.name, def.parent, def.child, motion);
+        !why.empty()) {
+      out.messages.push_back(std::move(why));
+      continue;
+    }
+    JointSolution solution = FitJoint(def.name, type, motion, options, out.messages);
+    SkeletonJoint joint;
+    joint.name = def.name;
+    joint.type = type;
+    joint.parent = def.parent;
+    joint.child = def.child;
+    joint.center = solution.joint.center;
+    joint.axes = solution.joint.axes;
+    joint.error = solution.errors;
+    joint.frames_used = static_cast<int>(SelectSamples(motion, options).size());
+    joint.solve_seconds = solution.report.seconds;
+    joint.hinge_ranges = solution.ranges;
+    if (type != JointType::kRigid) {
+      joint.uncertainty = solution.uncertainty;
+      if (!solution.report.converged) {
+        joint.observability.push_back("the solver stopped before converging: " +
+                                      solution.report.message);
+      }
+    }
+    for (std::string& statement : ObservabilityStatements(solution)) {
+      joint.observability.push_back(std::move(statement));
+    }
+    skeleton.joints.push_back(std::move(joint));
+    skeleton.segments.push_back({def.child, def.parent});
+    out.solutions.push_back(std::move(solution));
+  }
+
+  // The reference configuration from every segment's reference markers at once (the joints
+  // as pivots), then each joint's structure from its parent's captured frame into the world.
+  if (options.joint.child_offset) {
+    std::vector<internal::ReferenceLink> links;
+    for (const JointSolution& solution : out.solutions) {
+      const SkeletonJoint& joint = skeleton.joints[links.size()];
+      int parent = -1;
+      for (std::size_t j = 0; j < links.size(); ++j) {
+        if (skeleton.joints[j].child == joint.parent) parent = static_cast<int>(j);
+      }
+      links.push_back({parent, solution.joint, solution.child_offset, frames.find(joint.child)});
+    }
+    const std::vector<std::vector<double>> theta_star = internal::ReferenceAngles(links);
+    for (std::size_t j = 0; j < out.solutions.size(); ++j) {
+      JointSolution& solution = out.solutions[j];
+      internal::MoveAngleZero(theta_star[j], solution.joint, solution.angles,
+                              solution.child_offset);
+      solution.ranges = ObservedRanges(solution.joint, solution.angles);
+    }
+  }
+  for (std::size_t j = 0; j < out.solutions.size(); ++j) {
+    JointSolution& solution = out.solutions[j];
+    SkeletonJoint& joint = skeleton.joints[j];
+    const DualQuaterniond parent_offset = offsets.at(joint.parent);
+    offsets[joint.child] = parent_offset * solution.child_offset;
+    solution.joint.center = parent_offset.transformPoint(solution.joint.center);
+    for (Eigen::Vector3d& axis : solution.joint.axes) {
+      axis = (parent_offset.rotation() * axis).normalized();
+    }
+    joint.center = solution.joint.center;
+    joint.axes = solution.joint.axes;
+    joint.hinge_ranges = solution.ranges;
+    add_site(joint.child);
+  }
+
+  // Trajectories for every capture frame.
+  Trajectory& t = out.trajectory;
+  t.hinges = skeleton.HingeNames();
+  const int n = frames.frame_count;
+  const std::size_t h = t.hinges.size();
+  t.time_s.resize(n);
+  t.root.resize(n);
+  t.angles.assign(static_cast<std::size_t>(n) * h, kNaN);
+  const SegmentTrack* pelvis = frames.find("pelvis");
+  const DualQuaterniond unknown(Eigen::Quaterniond(kNaN, kNaN, kNaN, kNaN),
+                                Eigen::Quaterniond(kNaN, kNaN, kNaN, kNaN));
+  for (int f = 0; f < n; ++f) {
+    t.time_s[f] = frames.rate_hz > 0 ? f / frames.rate_hz : f;
+    t.root[f] = pelvis->tracked[f] ? pelvis->pose[f] : unknown;
+  }
+  std::size_t column = 0;
+  for (const JointSolution& s : out.solutions) {
+    const int dof = s.joint.Dof();
+    for (std::size_t i = 0; i < s.frames.size(); ++i) {
+      for (int k = 0; k < dof; ++k) {
+        t.angles[static_cast<std::size_t>(s.frames[i]) * h + column + k] = s.angles[i * dof + k];
+      }
+    }
+    int filled = 0;
+    for (int k = 0; k < dof; ++k) filled += Interpolate(t.angles, h, column + k, n);
+    if (filled > 0) {
+      out.messages.push_back(s.joint.name + ": " + std::to_string(filled / std::max(dof, 1)) +
+                             " frames without both segments tracked: angles interpolated");
+    }
+    column += dof;
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+
+}  // namespace humsynth::synth
