@@ -1,5 +1,8 @@
 #include "heap.h"
 
+// Any C library header defines __GLIBC__; without one the check below would silently be false.
+#include <cstdlib>
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif

@@ -57,14 +57,18 @@ target_compile_definitions(app_test PRIVATE
 target_link_libraries(app_test PRIVATE humsynth_test_support)  # SharedDir(), sanitizer skips
 add_dependencies(app_test humsynth)
 
-# The commands in-process: batch's plan, the heap set-up, the staging folder, report.html.
+# The commands in-process: batch's plan, the staging folder, report.html.
 humsynth_add_test(app_commands_test
   SOURCES
     app/batch_plan_test.cc
-    app/heap_test.cc
     app/run_report_test.cc
     app/staging_folder_test.cc
-  LIBS humsynth_commands humsynth_process humsynth_test_support tinyxml2::tinyxml2)
+  LIBS humsynth_commands humsynth_test_support tinyxml2::tinyxml2)
+
+# The process set-up alone: in a binary that links only it, nothing else has touched the heap's
+# settings or mapped large blocks before the test looks.
+humsynth_add_test(process_test SOURCES app/heap_test.cc LIBS humsynth_process
+                  PRECOMPILE <string>)
 
 # MuJoCo 3.x: the exported avatar and scene load in MuJoCo 3.3.8 (the npm package mujoco-js, a
 # WebAssembly build, under Node) and agree with 2.2.2. scripts/setup.sh installs the package into
