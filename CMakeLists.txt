@@ -18,7 +18,7 @@ set(HUMSYNTH_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(HumsynthTargets)
 
-# Config packages and imported targets only (STYLE.md); all of them are Debian 12 packages.
+# Config packages and imported targets only (docs/development.md); all are Debian 12 packages.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(tinyxml2 REQUIRED)

@@ -14,9 +14,9 @@ inline const std::vector<std::string>& ChainOrder() {
   return order;
 }
 
-/// The chain of joint `joint` (DESIGN.md's names), or of a hinge named `<joint>_k`: neck and
-/// lumbar move the head (and trunk) chain; shoulder, elbow, wrist an arm; hip, knee, ankle a leg.
-/// Empty for a name of neither.
+/// The chain of joint `joint` (names as in docs/file-formats.md), or of a hinge named `<joint>_k`:
+/// neck and lumbar move the head (and trunk) chain; shoulder, elbow, wrist an arm; hip, knee, ankle
+/// a leg. Empty for a name of neither.
 inline std::string JointChain(const std::string& joint) {
   auto starts = [&joint](const char* prefix) { return joint.rfind(prefix, 0) == 0; };
   if (starts("neck") || starts("lumbar")) return "head";

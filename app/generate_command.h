@@ -7,7 +7,8 @@
 
 namespace humsynth::app {
 
-/// `humsynth generate … -o DIR`: writes a synthetic performer (DESIGN.md) and says what it wrote.
+/// `humsynth generate … -o DIR`: writes a synthetic performer (docs/file-formats.md) and says what
+/// it wrote.
 void RunGenerate(const synth::PerformerOptions& options, const std::string& dir, std::ostream& out);
 
 }  // namespace humsynth::app

@@ -1,5 +1,5 @@
 #!/bin/sh
-# How much faster `humsynth batch` is with two jobs than with one (issue 6 asks for >= 1.6x on two
+# How much faster `humsynth batch` is with two jobs than with one (the target is >= 1.6x on two
 # cores). Each capture runs in its own process, so the ideal is the number of cores; what is
 # lost is the parent's waiting, uneven capture lengths at the end of the list, and whatever else
 # the machine is doing (the best of REPEATS runs of each setting is kept, as timings on a shared

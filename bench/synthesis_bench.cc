@@ -1,4 +1,4 @@
-// Whole-skeleton synthesis throughput (issue "Synthesis", speed section): capture frames per
+// Whole-skeleton synthesis throughput: capture frames per
 // second for the 13 joints of the paper's topology, all frames, structure and angles, segment
 // fitting included, on generated performers with 1 mm noise, at 250 to 16,000 frames; beside the
 // closed-form estimate alone (segment fitting + EstimateJoint for every joint) on the same clip.
@@ -6,7 +6,7 @@
 // solver-option experiments (variants of joint_synthesis.cc's problem, rebuilt here) with the
 // errors they reach, so speed is never bought with accuracy unseen.
 //
-// Targets from the issue: >= 25,000 capture frames/s on one core for the whole skeleton (a
+// Targets: >= 25,000 capture frames/s on one core for the whole skeleton (a
 // 1,500-frame clip in about 60 ms) and no more than 2x the closed-form time.
 
 #include <benchmark/benchmark.h>
@@ -136,7 +136,7 @@ void RunClosedForm(const hs::Performer& p) {
   }
 }
 
-// The issue's "side by side in one benchmark run", made robust to a shared machine's drifting
+// The two side by side in one benchmark run, made robust to a shared machine's drifting
 // load: the whole skeleton and the closed form alternate within each iteration, each timed on
 // the thread's CPU clock; the counters are the median ratio and the whole skeleton's median
 // frames/s.

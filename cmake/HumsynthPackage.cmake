@@ -1,4 +1,4 @@
-# The installed package (issue 6, item 5): `cmake --install` puts the three libraries, their public
+# The installed package: `cmake --install` puts the three libraries, their public
 # headers, the humsynth program and a relocatable humsynthConfig.cmake under the prefix, so another
 # CMake project can find_package(humsynth) and link humsynth::synth, humsynth::mjcf_export and
 # humsynth::sim. The libraries and headers are registered where they are made, in

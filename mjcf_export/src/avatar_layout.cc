@@ -149,7 +149,7 @@ AvatarLayout BuildTree(const synth::Skeleton& skeleton, const Validator& check,
   for (std::size_t i = 0; i < skeleton.segments.size(); ++i) {
     const synth::SegmentDef& s = skeleton.segments[i];
     if (!DeLevaSegmentInertia(s.name)) {
-      check.Fail("segment '" + s.name + "' is not one of DESIGN.md's 15 segments");
+      check.Fail("segment '" + s.name + "' is not one of the 15 segments of docs/file-formats.md");
     }
     if (!index.emplace(s.name, static_cast<int>(i)).second) {
       check.Fail("segment '" + s.name + "' is listed twice");

@@ -200,7 +200,7 @@ TEST(CliBatch, ReadsAListWhosePathsAreRelativeToIt) {
                  "absent.txt");
 }
 
-// The bar: a batch over every capture of the shared library completes with a report or a
+// The bar for batch: a batch over every capture of the shared library completes with a report or a
 // clear reason for each. 30-40 s with two jobs in release; skipped under the sanitizers (the
 // same code runs there on the generated captures above) and without ../shared.
 TEST(CliBatch, EveryCaptureOfTheSharedLibraryEndsWithAReportOrAReason) {

@@ -1,7 +1,7 @@
 #!/bin/sh
-# The demo's report.html in a real browser (issue 6: "its report opens in headless Chromium"):
+# The demo's report.html in a real browser, as a reader opens it:
 # runs `humsynth demo`, has headless Chromium screenshot the page and dump its DOM, and checks
-#   - the demo finished within 15 s (the issue's bound),
+#   - the demo finished within 15 s (the demo is meant as a quick first look),
 #   - the screenshot is a PNG of the window's size with something drawn on it: at least 4 times
 #     the size of a screenshot of an empty page taken here at the same size (a blank 1280 x 2000
 #     page compresses to about 12 kB, the report's first screen to well over 100 kB),

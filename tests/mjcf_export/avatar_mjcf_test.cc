@@ -235,7 +235,7 @@ TEST(AvatarToMjcf, MalformedInputIsAnInputErrorNamingThePlace) {
       },
       {"segment 'foot_l'", "frame site"}));
   EXPECT_TRUE(Refused([&](Skeleton& s, AvatarOptions&) { s.segments[4].name = "tail"; },
-                      {"'tail'", "DESIGN.md"}));
+                      {"'tail'", "docs/file-formats.md"}));
   EXPECT_TRUE(Refused([&](Skeleton& s, AvatarOptions&) { s.segments[0].parent = "world"; },
                       {"no root segment"}));
   EXPECT_TRUE(Refused(

@@ -1,4 +1,4 @@
-# The installed package, tested as another project would use it (issue 6, item 5): ctest installs
+# The installed package, tested as another project would use it: ctest installs
 # this build into a prefix under the build folder and builds consumer/ against it with this
 # build's compiler and flags (so sanitized archives would get a sanitized consumer). It takes
 # 7-25 s in release here, mostly configuring and compiling main.cc.

@@ -1,5 +1,6 @@
-// The exported avatar in MuJoCo 2.2.2: it loads with no warning, holds DESIGN.md's objects, and
-// MuJoCo's kinematics, masses and mass matrix are the skeleton's and de Leva's.
+// The exported avatar in MuJoCo 2.2.2: it loads with no warning, holds the objects
+// docs/file-formats.md names, and MuJoCo's kinematics, masses and mass matrix are the skeleton's
+// and de Leva's.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -143,7 +144,8 @@ TEST_F(Avatar, PartialSkeletonExportsAndLoads) {
 }
 
 TEST_F(Avatar, SphericalLumbarGivesTheThoraxThreeHingesFirst) {
-  // A topology file may make the lumbar S (DESIGN.md): its hinges come first in trajectory.csv.
+  // A topology file may make the lumbar S (docs/file-formats.md): its hinges come first in
+  // trajectory.csv.
   Skeleton s = Truth();
   synth::SkeletonJoint& lumbar = s.joints.front();
   ASSERT_EQ(lumbar.name, "lumbar");

@@ -5,7 +5,8 @@
 
 namespace humsynth::sim {
 
-/// Fails any test during which MuJoCo raised a warning (STYLE.md): models must load and run clean.
+/// Fails any test during which MuJoCo raised a warning (docs/development.md): models must load and
+/// run clean.
 class MujocoTest : public ::testing::Test {
  protected:
   void SetUp() override {

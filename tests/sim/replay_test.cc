@@ -51,7 +51,7 @@ TEST_F(Replay, BindsEverySegmentAndChainEnd) {
 
 // The exporter writes 17 significant digits and MuJoCo composes the tree in double precision, so
 // a true skeleton with true angles reproduces the true segment frames to rounding (3e-15 m and
-// 1e-15 rad seen). 1e-6 m and 1e-6 rad (issue 5) are far above that and far below any real fault
+// 1e-15 rad seen). 1e-6 m and 1e-6 rad are far above that and far below any real fault
 // (KinematicErrorSeesAWrongAngle).
 TEST_F(Replay, KinematicReplayOfTheTruthReproducesTheCapture) {
   const synth::Performer p = MakePerformer(synth::PerformerMotion::kRom, 40);
@@ -88,7 +88,7 @@ TEST_F(Replay, KinematicErrorSeesAWrongAngle) {
   EXPECT_LT(run.ends.at("foot_r_end").pos_max_m, 1e-6);
 }
 
-// Issue 5: dynamic replay of a walk with gravity and the root driven stays within 10 mm rms of the
+// Dynamic replay of a walk with gravity and the root driven stays within 10 mm rms of the
 // kinematic replay at every chain end, and never diverges. Two seconds (about two strides) at the
 // avatar's 2 ms step. With the default inverse-dynamics feed-forward the ends stay within 0.5 mm
 // rms; with velocity feed-forward alone they trail by 10.5-11.5 mm and this test fails.

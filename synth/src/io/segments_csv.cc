@@ -68,7 +68,7 @@ SegmentFrames ParseSegmentFramesCsv(const std::string& text, const std::string& 
     if (!EndsWith(name_x, "_x")) csv.FailHeader(first + 1, "'<segment>_x'");
     const std::string segment = name_x.substr(0, name_x.size() - 2);
     const int index = SegmentIndex(segment);
-    if (index < 0) csv.FailHeader(first + 1, "a segment of DESIGN.md followed by _x");
+    if (index < 0) csv.FailHeader(first + 1, "a segment of docs/file-formats.md followed by _x");
     if (group_of[index] >= 0) csv.FailHeader(first + 1, "each segment once");
     for (std::size_t k = 0; k < kSuffixes.size(); ++k) {
       if (header[first + k] != segment + kSuffixes[k]) {

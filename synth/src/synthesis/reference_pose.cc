@@ -136,10 +136,10 @@ void MoveAngleZero(const std::vector<double>& theta_star, Joint& joint, std::vec
   if (static_cast<int>(theta_star.size()) != dof || dof == 0) return;
   if (joint.type == JointType::kSpherical) {
     // Turning each axis by the hinges before it would leave an S triad non-orthogonal (g1·g3 ≠ 0
-    // once θ2* ≠ 0), which DESIGN.md forbids and which brings gimbal lock near. Instead the whole
-    // triad turns by J(θ*)'s rotation r and every sample's angles are decomposed afresh on it:
-    // J'(θ')·J(θ*) = J(θ) needs J' to make the turn R(θ)·r⁻¹ about the same centre, which an S
-    // joint always can (EstimateAngles is exact for S).
+    // once θ2* ≠ 0), which docs/file-formats.md forbids and which brings gimbal lock near. Instead
+    // the whole triad turns by J(θ*)'s rotation r and every sample's angles are decomposed afresh
+    // on it: J'(θ')·J(θ*) = J(θ) needs J' to make the turn R(θ)·r⁻¹ about the same centre, which an
+    // S joint always can (EstimateAngles is exact for S).
     const DualQuaterniond star = joint.Displacement(theta_star.data());
     offset = star * offset;
     const Joint before = joint;

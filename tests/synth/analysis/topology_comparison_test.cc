@@ -46,7 +46,7 @@ TEST(CompareTopologies, TrueTypeFitsExactlyFewerDofCannotMoreDofNeedNot) {
       }
     }
   }
-  // The example: a spherical joint fitted as R is far worse than as S.
+  // The telling case: a spherical joint fitted as R is far worse than as S.
   const JointTopologyComparison& shoulder = c.joints[2];
   ASSERT_EQ(shoulder.name, "shoulder_l");
   EXPECT_GT(shoulder.find(JointType::kRevolute)->errors.rotation_rad.rms,

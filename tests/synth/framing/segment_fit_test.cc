@@ -18,7 +18,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 // Noise-free rigid clusters are fitted exactly up to rounding: a few hundred operations on
-// coordinates of a few metres give ~1e-13 m; the issue asks for ~1e-9 m, which we hold with room.
+// coordinates of a few metres give ~1e-13 m; 1e-9 m holds that with room.
 constexpr double kExactTol = 1e-9;
 
 TEST(FitRigidMotion, RecoversAKnownMotion) {

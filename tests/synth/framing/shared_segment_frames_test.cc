@@ -76,7 +76,7 @@ TEST(SharedSegmentFrames, EveryMotionCaptureIsTracked) {
         if (track->tracked[f]) sum += track->residual_m[f];
       }
       EXPECT_LT(sum / track->TrackedCount(), expected.max_mean_residual_m) << name;
-      // World-aligned at the reference (DESIGN.md).
+      // World-aligned at the reference (docs/file-formats.md).
       EXPECT_EQ(track->pose[frames.reference_frame].rotation().vec().norm(), 0.0) << name;
     }
     for (const std::string& name : expected.absent) EXPECT_EQ(frames.find(name), nullptr) << name;

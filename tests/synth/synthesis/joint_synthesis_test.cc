@@ -49,7 +49,7 @@ DualQuaterniond PoseError(const Eigen::Vector3d& pivot, const Eigen::Vector3d& s
 }
 
 TEST(SolveJoint, NoiseFreeMotionGivesTheTruth) {
-  // The bounds: S and T centres within 0.1 mm, axes within 0.01°, angles within 1e-6 rad.
+  // The accuracy bounds: S and T centres within 0.1 mm, axes within 0.01°, angles within 1e-6 rad.
   PerformerOptions options;
   options.motion = PerformerMotion::kRom;
   options.frames = 400;

@@ -30,14 +30,14 @@ TEST(SynthesizeSkeleton, WholeNoiseFreePerformer) {
   ASSERT_EQ(r.skeleton.joints.size(), 14u);
   EXPECT_EQ(r.skeleton.Dof(), 27);
   EXPECT_EQ(r.skeleton.segments.size(), 15u);
-  EXPECT_EQ(r.trajectory.hinges, p.truth.HingeNames());  // MJCF order, DESIGN.md names
+  EXPECT_EQ(r.trajectory.hinges, p.truth.HingeNames());  // MJCF order, docs/file-formats.md names
   EXPECT_EQ(r.trajectory.FrameCount(), 300);
   for (const SkeletonJoint& joint : r.skeleton.joints) {
     const SkeletonJoint* truth = p.truth.find(joint.name);
     ASSERT_NE(truth, nullptr);
     EXPECT_EQ(joint.type, truth->type);
     if (joint.type == JointType::kSpherical || joint.type == JointType::kUniversal) {
-      EXPECT_LE((joint.center - truth->center).norm(), 1e-4) << joint.name;  // issue: 0.1 mm
+      EXPECT_LE((joint.center - truth->center).norm(), 1e-4) << joint.name;  // bound: 0.1 mm
     }
     EXPECT_EQ(joint.frames_used, 300);
     EXPECT_LE(joint.error->rotation_rad.max, 1e-6) << joint.name;
@@ -54,9 +54,9 @@ WorstDeviations WorstOf(const SynthesisResult& found, const SegmentFrames& frame
   return w;
 }
 
-TEST(SynthesizeSkeleton, NoisyRangeOfMotionMeetsTheIssuesBounds) {
+TEST(SynthesizeSkeleton, NoisyRangeOfMotionMeetsTheAccuracyBounds) {
   HUMSYNTH_SKIP_UNDER_SANITIZERS();
-  // 1 mm marker noise, 1,200 frames of rom. The issue's bounds: S centres within 3 mm (in the
+  // 1 mm marker noise, 1,200 frames of rom. The accuracy bounds: S centres within 3 mm (in the
   // world at the reference configuration, as it asks), R and T axes within 1°, here in the
   // segment each axis is fixed to (CompareToTruth). In the world at the reference an axis also
   // carries that one frame's own noise, which no number of frames averages down: ~1 mm /
@@ -86,8 +86,8 @@ TEST(SynthesizeSkeleton, NoisyRangeOfMotionMeetsTheIssuesBounds) {
 
 TEST(SynthesizeSkeleton, BeatsTheClosedFormEstimatesOnNoisyDataWithSoftTissueArtefact) {
   HUMSYNTH_SKIP_UNDER_SANITIZERS();
-  // The issue: better than the closed-form centre-of-rotation / axis-of-rotation estimates it
-  // starts from (EstimateJoint, item 2), on noisy data with soft-tissue artefact: 1 mm noise and
+  // The fit must do better than the closed-form centre-of-rotation / axis-of-rotation estimates it
+  // starts from (EstimateJoint), on noisy data with soft-tissue artefact: 1 mm noise and
   // markers sliding 5 mm per radian of their segment's proximal joint. Both in the world at the
   // reference configuration. One number per joint: metres of centre error (for R the distance
   // of the true centre from the axis line) plus, for hinges, 0.1 m per radian of axis error (a
@@ -124,7 +124,7 @@ TEST(SynthesizeSkeleton, BeatsTheClosedFormEstimatesOnNoisyDataWithSoftTissueArt
   }
   // Measured: 132 against 375 mm over the 13 joints; every T joint 3-8x closer. Not every joint:
   // the artefact drags the S centres, where the closed form's centre of rotation is as good or
-  // better (3 of the 4 S joints here, by 1-2 mm; see the issue note).
+  // better (3 of the 4 S joints here, by 1-2 mm).
   EXPECT_LT(fitted_sum, 0.5 * closed_sum);  // at least twice as close over the skeleton
   EXPECT_GE(better, compared - 4);
 }

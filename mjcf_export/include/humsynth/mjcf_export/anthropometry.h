@@ -34,7 +34,7 @@ struct SegmentInertia {
   double radius_longitudinal = 0.0;
 };
 
-/// The parameters of one of DESIGN.md's 15 segments (`thigh_l`, `hand_r`, …), or nullptr for any
+/// The parameters of one of the 15 segments (`thigh_l`, `hand_r`, …), or nullptr for any
 /// other name. Left and right share their values. The 15 mass fractions sum to 1.
 const SegmentInertia* DeLevaSegmentInertia(std::string_view segment);
 

@@ -1,6 +1,6 @@
 #pragma once
 
-/// The MJCF avatar of a skeleton (DESIGN.md, "MJCF avatar"): what `avatar.xml` holds.
+/// The MJCF avatar of a skeleton (docs/file-formats.md, "MJCF avatar"): what `avatar.xml` holds.
 ///
 /// - `<compiler angle="radian" autolimits="true"/>`; no `<option>`: the timestep, integrator and
 ///   gravity are the replay's or the scene's to set.
@@ -10,8 +10,8 @@
 ///   synthesis list them. Every body frame is world-aligned at the reference pose and sits at its
 ///   joint's centre (for an R joint: the centre synthesis reported on the hinge line), except the
 ///   root: the pelvis body's frame is the pelvis segment frame at the reference (`frame_sites`),
-///   which is world-aligned too by DESIGN.md's definition, so the free joint `root`'s qpos is
-///   trajectory.csv's root pose as it stands, frame by frame.
+///   which is world-aligned too by definition (docs/file-formats.md), so the free joint `root`'s
+///   qpos is trajectory.csv's root pose as it stands, frame by frame.
 /// - Hinges named by Joint::HingeNames() along the synthesized axes, through the joint centre;
 ///   rigid joints give a child body with no joint. Each hinge's `range` is its observed range
 ///   (SkeletonJoint::hinge_ranges) widened by AvatarOptions::range_margin_rad on both sides;
@@ -81,8 +81,8 @@ struct AvatarOptions {
 /// significant digits, so it round-trips a double. Throws InputError (naming the joint, segment
 /// or option) for a non-finite or implausible number (MuJoCo loads `inf` silently), a hinge axis
 /// that is not unit, an axis count that does not fit the joint type, a segment tree that is not
-/// one tree rooted at a segment without parent, a segment outside DESIGN.md's 15, or a hinge
-/// range with min > max.
+/// one tree rooted at a segment without parent, a segment outside the 15 of docs/file-formats.md,
+/// or a hinge range with min > max.
 std::string AvatarToMjcf(const synth::Skeleton& skeleton, const AvatarOptions& options = {});
 
 /// AvatarToMjcf written to `path` whole or not at all (synth::WriteFileAtomically).

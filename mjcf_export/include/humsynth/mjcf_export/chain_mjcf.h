@@ -21,8 +21,8 @@ struct ChainMjcfOptions {
 };
 
 /// An MJCF document for `chain` fixed to the world. Every joint becomes a body at its centre
-/// (frames world-aligned at the reference configuration, as DESIGN.md fixes, so qpos = 0 is the
-/// reference pose), its hinges become `hinge` joints named by Joint::HingeNames() along the
+/// (frames world-aligned at the reference configuration, as docs/file-formats.md fixes, so qpos = 0
+/// is the reference pose), its hinges become `hinge` joints named by Joint::HingeNames() along the
 /// synthesized axes, and every body has a site `<link>_frame` at its origin plus `chain_end` at the
 /// last body. Numbers are written with 17 significant digits so they round-trip a double.
 /// Throws std::invalid_argument for an empty chain or a wrong number of link names.

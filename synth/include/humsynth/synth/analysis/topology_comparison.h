@@ -1,6 +1,6 @@
 #pragma once
 
-/// Which joint type does the data ask for (issue "Synthesis", item 7): every joint whose two
+/// Which joint type does the data ask for: every joint whose two
 /// segments are tracked fitted as rigid, R, T and S, its errors set against its degrees of
 /// freedom, so a user sees whether e.g. a shoulder really needs three concurrent axes.
 ///

@@ -10,8 +10,8 @@
 
 namespace humsynth::synth {
 
-/// segments.csv (DESIGN.md): `time` then `<segment>_x,_y,_z,_qw,_qx,_qy,_qz` for every segment of
-/// Segments(), empty cells where a segment is not tracked.
+/// segments.csv (docs/file-formats.md): `time` then `<segment>_x,_y,_z,_qw,_qx,_qy,_qz` for every
+/// segment of Segments(), empty cells where a segment is not tracked.
 std::string SegmentFramesToCsv(const SegmentFrames& frames);
 void WriteSegmentFrames(const std::string& path, const SegmentFrames& frames);
 
@@ -21,7 +21,7 @@ void WriteSegmentFrames(const std::string& path, const SegmentFrames& frames);
 /// empty mean untracked in that frame. The result holds the segments tracked in at least one
 /// frame, in Segments() order, with `residual_m` NaN (the file does not carry it) and no marker
 /// labels; `rate_hz` is the mean rate of the time column and `reference_frame` the first frame
-/// in which every one of them is tracked (DESIGN.md's default; 0 when there is none), since the
+/// in which every one of them is tracked (the default reference; 0 when there is none), since the
 /// file does not say. The times are stored in `*time_s` when given. Throws InputError naming the
 /// file, line and column for a wrong header, a non-number, a wrong cell count, a partly empty
 /// pose, a quaternion off unit norm, or times that do not increase.

@@ -1,6 +1,6 @@
 #pragma once
 
-/// The body of DESIGN.md: its 15 segments, their tree, and the paper's default joints.
+/// The body of docs/file-formats.md: its 15 segments, their tree, and the paper's default joints.
 
 #include <humsynth/synth/model/joint_models.h>
 
@@ -16,13 +16,13 @@ struct SegmentDef {
   std::string parent;
 };
 
-/// The 15 segments in DESIGN.md order, parents before children.
+/// The 15 segments in docs/file-formats.md order, parents before children.
 const std::vector<SegmentDef>& Segments();
 
 /// Index of `name` in Segments(), or -1.
 int SegmentIndex(std::string_view name);
 
-/// A joint of the default topology: name, type, parent and child segment (DESIGN.md's table).
+/// A joint of the default topology: name, type, parent and child segment (docs/file-formats.md).
 struct JointDef {
   std::string name;
   JointType type;

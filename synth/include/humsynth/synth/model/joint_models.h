@@ -105,7 +105,8 @@ struct Joint {
 
   int Dof() const { return DegreesOfFreedom(type); }
 
-  /// MJCF joint names of the hinges, in order (DESIGN.md): the joint's own name for an R joint,
+  /// MJCF joint names of the hinges, in order (docs/file-formats.md): the joint's own name for an R
+  /// joint,
   /// `<name>_1`, `<name>_2`, … otherwise; none for a rigid joint.
   std::vector<std::string> HingeNames() const;
 

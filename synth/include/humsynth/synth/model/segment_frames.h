@@ -1,7 +1,7 @@
 #pragma once
 
-/// Segment frames (DESIGN.md): for every segment and capture frame, the rigid pose of the
-/// segment in the Z-up world. At the reference frame every segment frame is world-aligned with
+/// Segment frames (docs/file-formats.md): for every segment and capture frame, the rigid pose of
+/// the segment in the Z-up world. At the reference frame every segment frame is world-aligned with
 /// its origin at the cluster centroid (markers) or the joint (BVH), so joint centres and axes
 /// found from these frames are directly in world coordinates there.
 

@@ -11,7 +11,7 @@
 
 namespace humsynth::synth {
 
-/// Joint types that differ from the paper's topology (DESIGN.md: never the names).
+/// Joint types that differ from the paper's topology (docs/file-formats.md: never the names).
 struct Topology {
   std::map<std::string, JointType> types;
   JointType TypeOf(const JointDef& joint) const;

@@ -1,7 +1,7 @@
 #pragma once
 
 /// Closed-form first estimates of a joint's structure from the relative motions of its two
-/// segments (issue "Synthesis", item 2): the centre of rotation for S and T joints, the axis of
+/// segments: the centre of rotation for S and T joints, the axis of
 /// rotation for R joints, the two axes of a T joint, and the angles of each frame given the
 /// structure. They start Levenberg–Marquardt near the answer and are the baseline it must beat.
 

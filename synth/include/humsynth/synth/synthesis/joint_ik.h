@@ -1,7 +1,7 @@
 #pragma once
 
 /// Inverse kinematics of one joint with its structure known: the angles that bring J(θ) closest
-/// to a relative motion X in the paper's metric (issue "Synthesis", item 5), for frames the
+/// to a relative motion X in the paper's metric, for frames the
 /// structure was not fitted to.
 
 #include <humsynth/synth/math/dual_quaternion.h>

@@ -1,6 +1,6 @@
 #pragma once
 
-/// What a joint's motion could not tell (issue "Synthesis", item 6): plain-words statements drawn
+/// What a joint's motion could not tell: plain-words statements drawn
 /// from a solved joint's hinge ranges, uncertainty and gimbal margin, for skeleton.json's
 /// `observability` and the command line.
 
