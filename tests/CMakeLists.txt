@@ -123,3 +123,7 @@ humsynth_add_test(sim_render_test
     sim/motion_pictures_test.cc
     sim/offscreen_renderer_test.cc
   LIBS humsynth::sim_render humsynth_test_support humsynth_lodepng)
+
+# The include directions of docs/layout.md, checked over the source tree.
+humsynth_add_test(layout_test SOURCES layout/dependency_direction_test.cc PRECOMPILE <string>)
+target_compile_definitions(layout_test PRIVATE HUMSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
