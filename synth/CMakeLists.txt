@@ -40,15 +40,20 @@ humsynth_add_library(synth
     src/model/segment_frames.cc
     src/model/skeleton.cc
     src/model/topology.cc
+    src/synthesis/child_offset.cc
     src/synthesis/convergence_callback.cc
+    src/synthesis/gauss_newton_step.cc
     src/synthesis/joint_estimate.cc
     src/synthesis/joint_ik.cc
     src/synthesis/joint_observability.cc
     src/synthesis/joint_residual.cc
     src/synthesis/joint_synthesis.cc
+    src/synthesis/joint_uncertainty.cc
     src/synthesis/projected_samples_cost.cc
+    src/synthesis/pseudo_inverse.cc
     src/synthesis/reference_pose.cc
     src/synthesis/sample_block_cost.cc
+    src/synthesis/sample_subset.cc
     src/synthesis/skeleton_synthesis.cc
     src/synthetic/performer.cc
     src/synthetic/performer_files.cc

@@ -57,7 +57,7 @@ Instance MakeInstance(JointType type, testing::Sampler& sample) {
 }
 
 // The model by the public API: J(θ) of a Joint, times K = (q(ω), ½t·q(ω)), with ω the turn
-// joint_synthesis.cc's OffsetRotation gives.
+// OffsetRotation (synthesis/internal/child_offset.h) gives.
 ResidualVector PublicResidual(const Instance& in) {
   Joint joint;
   joint.type = in.p.type;
