@@ -7,8 +7,8 @@
 // allocated, and every error names the file and the byte offset or parameter at fault.
 
 #include <humsynth/synth/base/atomic_file.h>
-#include <humsynth/synth/capture/c3d.h>
 #include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/capture/c3d.h>
 
 #include <algorithm>
 #include <cctype>
@@ -124,6 +124,35 @@ struct Parameter {
   std::size_t data_at = 0;    // byte offset of the first element
 };
 
+/// The header block's words (1-based word k is at byte 2(k-1)).
+struct HeaderWords {
+  std::size_t points = 0;
+  std::size_t analog = 0;  ///< analog samples per frame
+  std::size_t first = 0;
+  std::size_t last = 0;
+  float scale = 0.0f;
+  std::size_t data_block = 0;
+  std::size_t analog_per_frame = 0;  ///< per channel
+  float rate = 0.0f;
+};
+
+/// Where the frames are and how they are laid out.
+struct FrameLayout {
+  std::size_t points = 0;
+  std::size_t analog = 0;  ///< analog words interleaved in each frame
+  bool float_storage = false;
+  std::size_t word = 2;  ///< bytes
+  std::size_t data_at = 0;
+  std::size_t data_bytes = 0;   ///< from the data section's start to the end of the file
+  std::size_t frame_bytes = 0;  ///< (4 words a point + the analog words) a frame
+};
+
+/// A frame count the file declares, and where.
+struct FrameClaim {
+  std::string source;
+  std::uint64_t frames;
+};
+
 class Parser {
  public:
   Parser(std::string_view bytes, const std::string& path) : bytes_(bytes), path_(path) {}
@@ -171,6 +200,7 @@ class Parser {
     }
   }
 
+  void ReadSectionHeader();
   void ReadParameterSection();
   const Parameter* Find(const std::string& group, const std::string& name) const;
   double Number(const Parameter& p, std::size_t index) const;
@@ -181,6 +211,22 @@ class Parser {
   /// TRIAL:ACTUAL_START_FIELD / ACTUAL_END_FIELD: two 16-bit words, low then high.
   std::optional<std::uint32_t> Field32(const std::string& name) const;
   std::vector<std::string> Labels(const std::string& base, std::size_t wanted) const;
+
+  // The steps of Parse, in order; each adds its notes to `capture`.
+  HeaderWords ReadHeader(MarkerCapture& capture) const;
+  std::size_t PointCount(const HeaderWords& header, MarkerCapture& capture) const;
+  double PointScale(const HeaderWords& header, MarkerCapture& capture) const;
+  void ReadRate(const HeaderWords& header, MarkerCapture& capture) const;
+  double ReadUnits(MarkerCapture& capture) const;  ///< metres per unit
+  std::size_t DataStart(const HeaderWords& header, MarkerCapture& capture) const;
+  void CheckAnalog(const HeaderWords& header, MarkerCapture& capture) const;
+  std::vector<FrameClaim> FrameClaims(const HeaderWords& header) const;
+  std::size_t FrameCount(const std::vector<FrameClaim>& claims, const FrameLayout& layout,
+                         MarkerCapture& capture) const;
+  void ReadPointNames(std::size_t points, MarkerCapture& capture) const;
+  void NoteScreenAxes(MarkerCapture& capture) const;
+  void ReadFrames(const FrameLayout& layout, std::size_t frames, double to_metres,
+                  MarkerCapture& capture) const;
 
   template <C3dProcessor P, bool kFloat>
   void DecodeFrames(std::size_t data_at, std::size_t frames, std::size_t points,
@@ -196,7 +242,8 @@ class Parser {
   std::string param_blocks_note_;
 };
 
-void Parser::ReadParameterSection() {
+// Where the parameter section is, how long, and the processor its words are written for.
+void Parser::ReadSectionHeader() {
   const std::size_t first_block = static_cast<unsigned char>(bytes_[0]);
   if (first_block < 2) {
     Fail(0, "the parameter section starts at block " + std::to_string(first_block) +
@@ -237,7 +284,10 @@ void Parser::ReadParameterSection() {
                          std::to_string(header_data_block) + ": read parameters up to the data";
     param_end_ = header_data_at;
   }
+}
 
+void Parser::ReadParameterSection() {
+  ReadSectionHeader();
   std::map<int, std::string> groups;
   std::size_t at = param_at_ + 4;
   // Each record moves `at` strictly forward inside the section, so the walk always ends.
@@ -430,60 +480,88 @@ MarkerCapture Parser::Parse() {
   capture.format = "C3D";
   capture.up_axis = 'z';
 
-  // ---- Header words (1-based word k is at byte 2(k-1)) ----
-  const std::size_t header_points = U16(2);
-  const std::size_t header_analog = U16(4);
-  const std::size_t header_first = U16(6);
-  const std::size_t header_last = U16(8);
-  const float header_scale = F32(12);
-  const std::size_t header_data_block = U16(16);
-  const std::size_t header_analog_per_frame = U16(18);
-  const float header_rate = F32(20);
-  if (!std::isfinite(header_scale)) Fail(12, "header scale factor is " + Num(header_scale));
-  if (!std::isfinite(header_rate)) Fail(20, "header frame rate is " + Num(header_rate));
-  capture.first_frame = static_cast<int>(header_first);
+  const HeaderWords header = ReadHeader(capture);
+  FrameLayout layout;
+  layout.points = PointCount(header, capture);
+  const double scale = PointScale(header, capture);
+  layout.float_storage = scale < 0.0;
+  layout.word = layout.float_storage ? 4 : 2;
+  ReadRate(header, capture);
+  double to_metres = ReadUnits(capture);
+  layout.data_at = DataStart(header, capture);
+  layout.data_bytes = bytes_.size() - layout.data_at;
+  CheckAnalog(header, capture);
+  layout.analog = header.analog;
+  layout.frame_bytes = (4 * layout.points + layout.analog) * layout.word;
+  const std::size_t frames = FrameCount(FrameClaims(header), layout, capture);
+  ReadPointNames(layout.points, capture);
+  NoteScreenAxes(capture);
+  if (!layout.float_storage) to_metres *= scale;
+  ReadFrames(layout, frames, to_metres, capture);
+  return capture;
+}
 
-  // ---- Point count ----
-  std::size_t points = header_points;
+HeaderWords Parser::ReadHeader(MarkerCapture& capture) const {
+  HeaderWords header;
+  header.points = U16(2);
+  header.analog = U16(4);
+  header.first = U16(6);
+  header.last = U16(8);
+  header.scale = F32(12);
+  header.data_block = U16(16);
+  header.analog_per_frame = U16(18);
+  header.rate = F32(20);
+  if (!std::isfinite(header.scale)) Fail(12, "header scale factor is " + Num(header.scale));
+  if (!std::isfinite(header.rate)) Fail(20, "header frame rate is " + Num(header.rate));
+  capture.first_frame = static_cast<int>(header.first);
+  return header;
+}
+
+std::size_t Parser::PointCount(const HeaderWords& header, MarkerCapture& capture) const {
+  std::size_t points = header.points;
   if (const auto used = Count("POINT", "USED")) {
     points = static_cast<std::size_t>(*used);
-    if (points != header_points) {
-      capture.notes.push_back("header says " + std::to_string(header_points) +
+    if (points != header.points) {
+      capture.notes.push_back("header says " + std::to_string(header.points) +
                               " points, POINT:USED says " + std::to_string(points) +
                               ": used POINT:USED");
     }
   }
+  return points;
+}
 
-  // ---- Storage and scale ----
-  double scale = header_scale;
+// The scale of int16 storage; negative for float storage.
+double Parser::PointScale(const HeaderWords& header, MarkerCapture& capture) const {
+  double scale = header.scale;
   if (const auto s = Scalar("POINT", "SCALE")) {
     if (!std::isfinite(*s)) FailParam(*Find("POINT", "SCALE"), "is " + Num(*s));
     scale = *s;
-    if (static_cast<float>(scale) != header_scale) {
-      capture.notes.push_back("header scale " + Num(header_scale) + " and POINT:SCALE " +
+    if (static_cast<float>(scale) != header.scale) {
+      capture.notes.push_back("header scale " + Num(header.scale) + " and POINT:SCALE " +
                               Num(scale) + " disagree: used POINT:SCALE");
     }
   }
   if (scale == 0.0) Fail(12, "the point scale factor is 0 (header and POINT:SCALE)");
-  const bool float_storage = scale < 0.0;
-  const std::size_t word = float_storage ? 4 : 2;
+  return scale;
+}
 
-  // ---- Rate ----
-  double rate = header_rate;
+void Parser::ReadRate(const HeaderWords& header, MarkerCapture& capture) const {
+  double rate = header.rate;
   if (const auto r = Scalar("POINT", "RATE")) {
     if (std::isfinite(*r) && *r > 0.0) {
       rate = *r;
     } else {
       capture.notes.push_back("POINT:RATE is " + Num(*r) + ": used the header rate " +
-                              Num(header_rate) + " Hz");
+                              Num(header.rate) + " Hz");
     }
   }
   if (!(rate > 0.0)) {
     Fail(20, "frame rate is " + Num(rate) + " Hz (header and POINT:RATE); it must be positive");
   }
   capture.rate_hz = rate;
+}
 
-  // ---- Units ----
+double Parser::ReadUnits(MarkerCapture& capture) const {
   double to_metres = 0.001;
   capture.units = "mm";
   if (const Parameter* u = Find("POINT", "UNITS")) {
@@ -503,16 +581,19 @@ MarkerCapture Parser::Parse() {
   } else {
     capture.notes.push_back("no POINT:UNITS: assumed mm");
   }
+  return to_metres;
+}
 
-  // ---- Data start ----
-  std::size_t data_block = header_data_block;
+// The data section's first byte, after the parameter section and inside the file.
+std::size_t Parser::DataStart(const HeaderWords& header, MarkerCapture& capture) const {
+  std::size_t data_block = header.data_block;
   if (const auto ds = Count("POINT", "DATA_START")) {
     if (*ds == 0) {
       capture.notes.push_back("POINT:DATA_START is 0: used header word 9 (block " +
-                              std::to_string(header_data_block) + ")");
-    } else if (static_cast<std::size_t>(*ds) != header_data_block) {
+                              std::to_string(header.data_block) + ")");
+    } else if (static_cast<std::size_t>(*ds) != header.data_block) {
       data_block = static_cast<std::size_t>(*ds);
-      capture.notes.push_back("header word 9 says data block " + std::to_string(header_data_block) +
+      capture.notes.push_back("header word 9 says data block " + std::to_string(header.data_block) +
                               ", POINT:DATA_START says " + std::to_string(data_block) +
                               ": used POINT:DATA_START");
     }
@@ -531,37 +612,35 @@ MarkerCapture Parser::Parse() {
     Fail(16, "the data section starts at byte " + std::to_string(data_at) +
                  " but the file holds only " + std::to_string(bytes_.size()) + " bytes");
   }
-  const std::size_t data_bytes = bytes_.size() - data_at;
+  return data_at;
+}
 
-  // ---- Analog words interleaved in each frame ----
-  std::size_t analog = header_analog;
+// The analog words interleaved in each frame are header word 3's; notes where the parameters
+// say otherwise.
+void Parser::CheckAnalog(const HeaderWords& header, MarkerCapture& capture) const {
   const bool has_analog_group = std::any_of(params_.begin(), params_.end(),
                                             [](const Parameter& p) { return p.group == "ANALOG"; });
   if (const auto channels = Count("ANALOG", "USED")) {
-    const std::size_t per_frame = header_analog_per_frame;
+    const std::size_t per_frame = header.analog_per_frame;
     const std::size_t from_params = static_cast<std::size_t>(*channels) * per_frame;
-    if (from_params != header_analog) {
-      capture.notes.push_back("header word 3 says " + std::to_string(header_analog) +
+    if (from_params != header.analog) {
+      capture.notes.push_back("header word 3 says " + std::to_string(header.analog) +
                               " analog samples per frame, ANALOG:USED x header word 10 says " +
                               std::to_string(from_params) + ": used header word 3");
     }
-  } else if (header_analog > 0 && !has_analog_group) {
-    capture.notes.push_back("the header declares " + std::to_string(header_analog) +
+  } else if (header.analog > 0 && !has_analog_group) {
+    capture.notes.push_back("the header declares " + std::to_string(header.analog) +
                             " analog samples per frame but there is no ANALOG group: skipped " +
-                            std::to_string(header_analog) + " words per frame");
+                            std::to_string(header.analog) + " words per frame");
   }
+}
 
-  // ---- Frame count: the declared count that the data section can hold ----
-  const std::size_t frame_bytes = (4 * points + analog) * word;
-  struct Claim {
-    std::string source;
-    std::uint64_t frames;
-  };
-  std::vector<Claim> claims;
-  if (header_last >= header_first && header_first > 0) {
-    claims.push_back({"the header (frames " + std::to_string(header_first) + " to " +
-                          std::to_string(header_last) + ")",
-                      header_last - header_first + 1});
+std::vector<FrameClaim> Parser::FrameClaims(const HeaderWords& header) const {
+  std::vector<FrameClaim> claims;
+  if (header.last >= header.first && header.first > 0) {
+    claims.push_back({"the header (frames " + std::to_string(header.first) + " to " +
+                          std::to_string(header.last) + ")",
+                      header.last - header.first + 1});
   }
   if (const auto n = Count("POINT", "FRAMES")) {
     claims.push_back({"POINT:FRAMES", static_cast<std::uint64_t>(*n)});
@@ -576,41 +655,51 @@ MarkerCapture Parser::Parse() {
         {"TRIAL:ACTUAL_START_FIELD..ACTUAL_END_FIELD", std::uint64_t{*end} - *start + 1});
   }
   if (claims.empty()) Fail(8, "no frame count: the header's last frame precedes its first");
-  const std::uint64_t room =
-      frame_bytes == 0 ? std::numeric_limits<std::uint64_t>::max() : data_bytes / frame_bytes;
-  const Claim* chosen = nullptr;
-  for (const Claim& c : claims) {
+  return claims;
+}
+
+// The declared count that the data section can hold: the largest that fits.
+std::size_t Parser::FrameCount(const std::vector<FrameClaim>& claims, const FrameLayout& layout,
+                               MarkerCapture& capture) const {
+  const std::size_t frame_bytes = layout.frame_bytes;
+  const std::uint64_t room = frame_bytes == 0 ? std::numeric_limits<std::uint64_t>::max()
+                                              : layout.data_bytes / frame_bytes;
+  const FrameClaim* chosen = nullptr;
+  for (const FrameClaim& c : claims) {
     if (c.frames <= room && (!chosen || c.frames > chosen->frames)) chosen = &c;
   }
   if (!chosen) {
-    const Claim& smallest =
-        *std::min_element(claims.begin(), claims.end(),
-                          [](const Claim& a, const Claim& b) { return a.frames < b.frames; });
+    const FrameClaim& smallest = *std::min_element(
+        claims.begin(), claims.end(),
+        [](const FrameClaim& a, const FrameClaim& b) { return a.frames < b.frames; });
     std::string declared;
-    for (const Claim& c : claims) {
+    for (const FrameClaim& c : claims) {
       declared += (declared.empty() ? "" : ", ") + c.source + " says " + std::to_string(c.frames);
     }
-    Fail(data_at + room * frame_bytes,
+    Fail(layout.data_at + room * frame_bytes,
          "frame " + std::to_string(room + 1) + " of " + std::to_string(smallest.frames) +
-             " is past the end of the file: POINT:USED is " + std::to_string(points) + " with " +
-             std::to_string(analog) + " analog words per frame (" + std::to_string(frame_bytes) +
-             " bytes a frame) but the file holds only " + std::to_string(data_bytes) +
-             " bytes of data (" + declared + ")");
+             " is past the end of the file: POINT:USED is " + std::to_string(layout.points) +
+             " with " + std::to_string(layout.analog) + " analog words per frame (" +
+             std::to_string(frame_bytes) + " bytes a frame) but the file holds only " +
+             std::to_string(layout.data_bytes) + " bytes of data (" + declared + ")");
   }
   const std::size_t frames = static_cast<std::size_t>(chosen->frames);
   bool disagree = false;
-  for (const Claim& c : claims) disagree = disagree || c.frames != chosen->frames;
+  for (const FrameClaim& c : claims) disagree = disagree || c.frames != chosen->frames;
   if (disagree) {
     std::string note;
-    for (const Claim& c : claims) {
+    for (const FrameClaim& c : claims) {
       note += (note.empty() ? "" : ", ") + c.source + " says " + std::to_string(c.frames);
     }
     note += ": read " + std::to_string(frames) + ", the largest the data section holds (room for " +
             std::to_string(room == std::numeric_limits<std::uint64_t>::max() ? frames : room) + ")";
     capture.notes.push_back(note);
   }
+  return frames;
+}
 
-  // ---- Labels and point types ----
+// Labels and point types.
+void Parser::ReadPointNames(std::size_t points, MarkerCapture& capture) const {
   capture.labels = Labels("LABELS", points);
   if (capture.labels.size() < points) {
     capture.notes.push_back("POINT:LABELS names " + std::to_string(capture.labels.size()) + " of " +
@@ -635,8 +724,10 @@ MarkerCapture Parser::Parse() {
       }
     }
   }
+}
 
-  // ---- Screen axes: recorded, not trusted ----
+// Screen axes: recorded, not trusted.
+void Parser::NoteScreenAxes(MarkerCapture& capture) const {
   const Parameter* xs = Find("POINT", "X_SCREEN");
   const Parameter* ys = Find("POINT", "Y_SCREEN");
   if ((xs && xs->type == -1) || (ys && ys->type == -1)) {
@@ -648,33 +739,35 @@ MarkerCapture Parser::Parse() {
     capture.notes.push_back("POINT:X_SCREEN " + text(xs) + ", POINT:Y_SCREEN " + text(ys) +
                             " (display hints, not used for the up axis: assumed z up)");
   }
+}
 
-  // ---- Frames ----
+void Parser::ReadFrames(const FrameLayout& layout, std::size_t frames, double to_metres,
+                        MarkerCapture& capture) const {
+  const std::size_t points = layout.points, data_at = layout.data_at;
+  const std::size_t frame_bytes = layout.frame_bytes;
   capture.positions.resize(frames * points);
-  if (!float_storage) to_metres *= scale;
-  if (points > 0) {
-    switch (proc_) {
-      case C3dProcessor::kIntel:
-        float_storage ? DecodeFrames<C3dProcessor::kIntel, true>(
-                            data_at, frames, points, frame_bytes, to_metres, capture.positions)
-                      : DecodeFrames<C3dProcessor::kIntel, false>(
-                            data_at, frames, points, frame_bytes, to_metres, capture.positions);
-        break;
-      case C3dProcessor::kDec:
-        float_storage ? DecodeFrames<C3dProcessor::kDec, true>(data_at, frames, points, frame_bytes,
+  if (points == 0) return;
+  const bool float_storage = layout.float_storage;
+  switch (proc_) {
+    case C3dProcessor::kIntel:
+      float_storage ? DecodeFrames<C3dProcessor::kIntel, true>(data_at, frames, points, frame_bytes,
                                                                to_metres, capture.positions)
-                      : DecodeFrames<C3dProcessor::kDec, false>(
-                            data_at, frames, points, frame_bytes, to_metres, capture.positions);
-        break;
-      case C3dProcessor::kMips:
-        float_storage ? DecodeFrames<C3dProcessor::kMips, true>(
-                            data_at, frames, points, frame_bytes, to_metres, capture.positions)
-                      : DecodeFrames<C3dProcessor::kMips, false>(
-                            data_at, frames, points, frame_bytes, to_metres, capture.positions);
-        break;
-    }
+                    : DecodeFrames<C3dProcessor::kIntel, false>(
+                          data_at, frames, points, frame_bytes, to_metres, capture.positions);
+      break;
+    case C3dProcessor::kDec:
+      float_storage ? DecodeFrames<C3dProcessor::kDec, true>(data_at, frames, points, frame_bytes,
+                                                             to_metres, capture.positions)
+                    : DecodeFrames<C3dProcessor::kDec, false>(data_at, frames, points, frame_bytes,
+                                                              to_metres, capture.positions);
+      break;
+    case C3dProcessor::kMips:
+      float_storage ? DecodeFrames<C3dProcessor::kMips, true>(data_at, frames, points, frame_bytes,
+                                                              to_metres, capture.positions)
+                    : DecodeFrames<C3dProcessor::kMips, false>(data_at, frames, points, frame_bytes,
+                                                               to_metres, capture.positions);
+      break;
   }
-  return capture;
 }
 
 }  // namespace
