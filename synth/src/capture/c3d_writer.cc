@@ -174,11 +174,22 @@ double MetresPerUnit(const std::string& units) {
   throw std::invalid_argument("C3D units must be mm, cm or m, got '" + units + "'");
 }
 
-}  // namespace
+/// What the file will hold, checked to fit the format.
+struct C3dLayout {
+  double metres_per_unit = 1.0;  ///< of the file's unit
+  std::size_t points = 0;
+  std::size_t frames = 0;
+  /// The scale the file will hold (float32); quantising with it makes int16 x scale the nearest
+  /// representable value of what the reader reconstructs.
+  double scale = 0.0;
+  std::uint32_t first = 1;  ///< the first frame's number
+  std::uint32_t last = 0;   ///< the last frame's number, first − 1 if there are none
+};
 
-std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& options) {
-  const double metres_per_unit = MetresPerUnit(options.units);
-  const std::size_t points = capture.labels.size();
+C3dLayout CheckedLayout(const MarkerCapture& capture, const C3dWriteOptions& options) {
+  C3dLayout layout;
+  layout.metres_per_unit = MetresPerUnit(options.units);
+  const std::size_t points = layout.points = capture.labels.size();
   if (points == 0 && !capture.positions.empty()) {
     throw std::invalid_argument("C3D: positions without labels");
   }
@@ -190,7 +201,7 @@ std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& optio
                                 " positions is not a whole number of frames of " +
                                 std::to_string(points) + " points");
   }
-  const std::size_t frames = points == 0 ? 0 : capture.positions.size() / points;
+  const std::size_t frames = layout.frames = points == 0 ? 0 : capture.positions.size() / points;
   if (frames > std::numeric_limits<std::uint32_t>::max() - 65536u) {
     throw std::invalid_argument("C3D: too many frames (" + std::to_string(frames) + ")");
   }
@@ -204,107 +215,107 @@ std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& optio
       throw std::invalid_argument("C3D labels are at most 255 characters: '" + label + "'");
     }
   }
-  // The scale the file will hold (float32); quantising with it makes int16 x scale the nearest
-  // representable value of what the reader reconstructs.
-  const double scale = static_cast<float>(options.int16_scale);
+  const double scale = layout.scale = static_cast<float>(options.int16_scale);
   if (!options.float_storage && !(std::isfinite(scale) && scale > 0.0)) {
     throw std::invalid_argument("C3D int16 scale must be positive and finite, got " +
                                 std::to_string(options.int16_scale));
   }
-  const std::uint32_t first = capture.first_frame >= 1 && capture.first_frame <= 65535
-                                  ? static_cast<std::uint32_t>(capture.first_frame)
-                                  : 1u;
-  const std::uint32_t last = first + static_cast<std::uint32_t>(frames) - 1u;  // first-1 if empty
-  const Encoder e(options.processor);
+  layout.first = capture.first_frame >= 1 && capture.first_frame <= 65535
+                     ? static_cast<std::uint32_t>(capture.first_frame)
+                     : 1u;
+  layout.last = layout.first + static_cast<std::uint32_t>(frames) - 1u;
+  return layout;
+}
 
-  // ---- Parameter section ----
-  auto parameters = [&](std::size_t data_block) {
-    ParameterWriter w(e);
-    constexpr int kPoint = 1, kAnalog = 2, kTrial = 3;
-    w.Group(kPoint, "POINT", "3-D point parameters");
-    w.Int16s(kPoint, "USED", {static_cast<std::uint16_t>(points)}, true);
-    if (frames <= 65535) {
-      w.Int16s(kPoint, "FRAMES", {static_cast<std::uint16_t>(frames)}, true);
-    } else {
-      w.Float(kPoint, "FRAMES", static_cast<float>(frames));  // as real tools do past 65535
+/// POINT:LABELS and DESCRIPTIONS (continued in LABELS2, ... past 255 labels), and the
+/// non-marker points listed by type, as Vicon Plug-in Gait does (POINT:ANGLES, ...).
+void WritePointNames(int group, const MarkerCapture& capture, std::size_t points,
+                     ParameterWriter& w) {
+  for (std::size_t begin = 0, k = 1; begin < points || k == 1;
+       begin += kMaxStringsPerParameter, ++k) {
+    const std::size_t end = std::min(points, begin + kMaxStringsPerParameter);
+    const std::vector<std::string> chunk(capture.labels.begin() + begin,
+                                         capture.labels.begin() + end);
+    const std::string suffix = k == 1 ? "" : std::to_string(k);
+    w.Texts(group, "LABELS" + suffix, chunk);
+    w.Texts(group, "DESCRIPTIONS" + suffix, std::vector<std::string>(chunk.size(), ""));
+  }
+  const std::pair<PointType, const char*> kTypeLists[] = {
+      {PointType::kAngle, "ANGLES"},   {PointType::kForce, "FORCES"},
+      {PointType::kMoment, "MOMENTS"}, {PointType::kPower, "POWERS"},
+      {PointType::kScalar, "SCALARS"}, {PointType::kReaction, "REACTIONS"}};
+  for (const auto& [type, list] : kTypeLists) {
+    std::vector<std::string> members;
+    for (std::size_t i = 0; i < points && i < capture.types.size(); ++i) {
+      if (capture.types[i] == type) members.push_back(capture.labels[i]);
     }
-    w.Float(kPoint, "SCALE", options.float_storage ? -1.0f : static_cast<float>(scale));
-    w.Float(kPoint, "RATE", static_cast<float>(capture.rate_hz));
-    w.Int16s(kPoint, "DATA_START", {static_cast<std::uint16_t>(data_block)}, true);
-    w.Text(kPoint, "UNITS", options.units);
-    for (std::size_t begin = 0, k = 1; begin < points || k == 1;
+    for (std::size_t begin = 0, k = 1; begin < members.size();
          begin += kMaxStringsPerParameter, ++k) {
-      const std::size_t end = std::min(points, begin + kMaxStringsPerParameter);
-      const std::vector<std::string> chunk(capture.labels.begin() + begin,
-                                           capture.labels.begin() + end);
-      const std::string suffix = k == 1 ? "" : std::to_string(k);
-      w.Texts(kPoint, "LABELS" + suffix, chunk);
-      w.Texts(kPoint, "DESCRIPTIONS" + suffix, std::vector<std::string>(chunk.size(), ""));
+      const std::size_t end = std::min(members.size(), begin + kMaxStringsPerParameter);
+      w.Texts(group, list + (k == 1 ? std::string() : std::to_string(k)),
+              std::vector<std::string>(members.begin() + begin, members.begin() + end));
     }
-    // Non-marker points are listed by type, as Vicon Plug-in Gait does (POINT:ANGLES, ...).
-    const std::pair<PointType, const char*> kTypeLists[] = {
-        {PointType::kAngle, "ANGLES"},   {PointType::kForce, "FORCES"},
-        {PointType::kMoment, "MOMENTS"}, {PointType::kPower, "POWERS"},
-        {PointType::kScalar, "SCALARS"}, {PointType::kReaction, "REACTIONS"}};
-    for (const auto& [type, list] : kTypeLists) {
-      std::vector<std::string> members;
-      for (std::size_t i = 0; i < points && i < capture.types.size(); ++i) {
-        if (capture.types[i] == type) members.push_back(capture.labels[i]);
-      }
-      for (std::size_t begin = 0, k = 1; begin < members.size();
-           begin += kMaxStringsPerParameter, ++k) {
-        const std::size_t end = std::min(members.size(), begin + kMaxStringsPerParameter);
-        w.Texts(kPoint, list + (k == 1 ? std::string() : std::to_string(k)),
-                std::vector<std::string>(members.begin() + begin, members.begin() + end));
-      }
-    }
-    w.Group(kAnalog, "ANALOG", "analog data parameters");
-    w.Int16s(kAnalog, "USED", {0}, true);
-    w.Float(kAnalog, "RATE", static_cast<float>(capture.rate_hz));
-    w.Group(kTrial, "TRIAL", "trial parameters");
-    // 32-bit frame numbers as two 16-bit words, low then high.
-    w.Int16s(kTrial, "ACTUAL_START_FIELD",
-             {static_cast<std::uint16_t>(first & 0xffffu), static_cast<std::uint16_t>(first >> 16)},
-             false);
-    w.Int16s(kTrial, "ACTUAL_END_FIELD",
-             {static_cast<std::uint16_t>(last & 0xffffu), static_cast<std::uint16_t>(last >> 16)},
-             false);
-    return w.Finish();
-  };
-  std::string section = parameters(2);
-  const std::size_t param_blocks = section.size() / kBlock;
-  if (param_blocks > 255) throw std::invalid_argument("C3D parameter section too large");
-  const std::size_t data_block = 2 + param_blocks;
-  if (data_block > 65535) throw std::invalid_argument("C3D parameter section too large");
-  section = parameters(data_block);
-  section[0] = 1;
-  section[1] = 0x50;
-  section[2] = static_cast<char>(param_blocks);
-  section[3] = static_cast<char>(e.ProcessorByte());
+  }
+}
 
-  // ---- Header ----
-  std::string out;
-  const std::size_t frame_bytes = points * (options.float_storage ? 16 : 8);
-  out.reserve(kBlock + section.size() + frames * frame_bytes + kBlock);
+/// The parameter section (POINT, ANALOG and TRIAL groups) for data starting at `data_block`.
+std::string ParameterSection(const Encoder& e, const MarkerCapture& capture,
+                             const C3dWriteOptions& options, const C3dLayout& layout,
+                             std::size_t data_block) {
+  ParameterWriter w(e);
+  constexpr int kPoint = 1, kAnalog = 2, kTrial = 3;
+  w.Group(kPoint, "POINT", "3-D point parameters");
+  w.Int16s(kPoint, "USED", {static_cast<std::uint16_t>(layout.points)}, true);
+  if (layout.frames <= 65535) {
+    w.Int16s(kPoint, "FRAMES", {static_cast<std::uint16_t>(layout.frames)}, true);
+  } else {
+    w.Float(kPoint, "FRAMES", static_cast<float>(layout.frames));  // as real tools do past 65535
+  }
+  w.Float(kPoint, "SCALE", options.float_storage ? -1.0f : static_cast<float>(layout.scale));
+  w.Float(kPoint, "RATE", static_cast<float>(capture.rate_hz));
+  w.Int16s(kPoint, "DATA_START", {static_cast<std::uint16_t>(data_block)}, true);
+  w.Text(kPoint, "UNITS", options.units);
+  WritePointNames(kPoint, capture, layout.points, w);
+  w.Group(kAnalog, "ANALOG", "analog data parameters");
+  w.Int16s(kAnalog, "USED", {0}, true);
+  w.Float(kAnalog, "RATE", static_cast<float>(capture.rate_hz));
+  w.Group(kTrial, "TRIAL", "trial parameters");
+  // 32-bit frame numbers as two 16-bit words, low then high.
+  const std::uint32_t first = layout.first, last = layout.last;
+  w.Int16s(kTrial, "ACTUAL_START_FIELD",
+           {static_cast<std::uint16_t>(first & 0xffffu), static_cast<std::uint16_t>(first >> 16)},
+           false);
+  w.Int16s(kTrial, "ACTUAL_END_FIELD",
+           {static_cast<std::uint16_t>(last & 0xffffu), static_cast<std::uint16_t>(last >> 16)},
+           false);
+  return w.Finish();
+}
+
+/// The header block.
+void AppendHeader(const Encoder& e, const MarkerCapture& capture, const C3dWriteOptions& options,
+                  const C3dLayout& layout, std::size_t data_block, std::string& out) {
   out.push_back(2);  // the parameter section starts at block 2
   out.push_back(0x50);
-  e.U16(out, static_cast<std::uint16_t>(points));
+  e.U16(out, static_cast<std::uint16_t>(layout.points));
   e.U16(out, 0);  // analog samples per 3D frame
-  e.U16(out, static_cast<std::uint16_t>(first));
-  e.U16(out, static_cast<std::uint16_t>(std::min<std::uint32_t>(last, 65535u)));
+  e.U16(out, static_cast<std::uint16_t>(layout.first));
+  e.U16(out, static_cast<std::uint16_t>(std::min<std::uint32_t>(layout.last, 65535u)));
   e.U16(out, 0);  // maximum interpolation gap: nothing was interpolated
-  e.F32(out, options.float_storage ? -1.0f : static_cast<float>(scale));
+  e.F32(out, options.float_storage ? -1.0f : static_cast<float>(layout.scale));
   e.U16(out, static_cast<std::uint16_t>(data_block));
   e.U16(out, 0);  // analog samples per frame per channel
   e.F32(out, static_cast<float>(capture.rate_hz));
   out.resize(kBlock, '\0');
-  out += section;
+}
 
-  // ---- Frames ----
-  const double units_per_metre = 1.0 / metres_per_unit;
-  for (std::size_t f = 0; f < frames; ++f) {
-    for (std::size_t i = 0; i < points; ++i) {
-      const Eigen::Vector3d& p = capture.positions[f * points + i];
+/// The frames: per point x, y, z in the file's unit and a residual word (−1 for missing).
+void AppendFrames(const Encoder& e, const MarkerCapture& capture, const C3dWriteOptions& options,
+                  const C3dLayout& layout, std::string& out) {
+  const double units_per_metre = 1.0 / layout.metres_per_unit;
+  const double scale = layout.scale;
+  for (std::size_t f = 0; f < layout.frames; ++f) {
+    for (std::size_t i = 0; i < layout.points; ++i) {
+      const Eigen::Vector3d& p = capture.positions[f * layout.points + i];
       const bool missing = !p.allFinite();
       if (options.float_storage) {
         for (int k = 0; k < 3; ++k) {
@@ -334,6 +345,31 @@ std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& optio
     }
   }
   out.resize((out.size() + kBlock - 1) / kBlock * kBlock, '\0');
+}
+
+}  // namespace
+
+std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& options) {
+  const C3dLayout layout = CheckedLayout(capture, options);
+  const Encoder e(options.processor);
+  // The section's size decides where the data starts, which the section itself records.
+  std::string section = ParameterSection(e, capture, options, layout, 2);
+  const std::size_t param_blocks = section.size() / kBlock;
+  if (param_blocks > 255) throw std::invalid_argument("C3D parameter section too large");
+  const std::size_t data_block = 2 + param_blocks;
+  if (data_block > 65535) throw std::invalid_argument("C3D parameter section too large");
+  section = ParameterSection(e, capture, options, layout, data_block);
+  section[0] = 1;
+  section[1] = 0x50;
+  section[2] = static_cast<char>(param_blocks);
+  section[3] = static_cast<char>(e.ProcessorByte());
+
+  std::string out;
+  const std::size_t frame_bytes = layout.points * (options.float_storage ? 16 : 8);
+  out.reserve(kBlock + section.size() + layout.frames * frame_bytes + kBlock);
+  AppendHeader(e, capture, options, layout, data_block, out);
+  out += section;
+  AppendFrames(e, capture, options, layout, out);
   return out;
 }
 
