@@ -146,196 +146,252 @@ std::string FormatDouble(double value) {
   return s;
 }
 
-}  // namespace
+/// The text being read: the line last read, its cells, and the file's name for every error.
+struct TrcText {
+  TrcText(std::string_view text, const std::string& path) : reader(text), path(path) {}
 
-MarkerCapture ReadTrc(const std::string& path) { return ParseTrc(ReadFileBytes(path), path); }
-
-MarkerCapture ParseTrc(std::string_view text, const std::string& path) {
-  LineReader reader(text);
-  Line line;
-  std::vector<std::string_view> cells;
-
-  auto require_line = [&](int number, const char* what) {
+  /// Reads line `number` (1-based), which must be there.
+  void RequireLine(int number, const char* what) {
     if (!reader.next(line)) {
       throw InputError(Where(path, number) + ": missing the " + what +
                        " (the file ends after line " + std::to_string(number - 1) + ")");
     }
-  };
-
-  // Line 1: PathFileType 4 (X/Y/Z) <name>.
-  require_line(1, "'PathFileType' line");
-  SplitTabs(line.text, cells);
-  if (cells.empty() || cells[0] != "PathFileType") {
-    throw InputError(Where(path, 1) + ": expected 'PathFileType' to start a TRC file, got '" +
-                     std::string(Trim(line.text.substr(0, 40))) + "'");
   }
 
-  // Lines 2 and 3: header names and their values, matched by column.
-  require_line(2, "header names line (DataRate, CameraRate, NumFrames, ...)");
-  std::vector<std::string_view> names;
-  SplitTabs(line.text, names);
-  require_line(3, "header values line");
-  std::vector<std::string_view> values;
-  SplitTabs(line.text, values);
-  auto header = [&](std::string_view key, bool required) -> int {
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      if (names[i] == key) {
-        if (i >= values.size() || values[i].empty()) {
-          throw InputError(Where(path, 3, static_cast<int>(i) + 1) + ": no value for " +
+  LineReader reader;
+  Line line;
+  std::vector<std::string_view> cells;
+  const std::string& path;
+};
+
+/// Lines 2 and 3: header names and their values, matched by column.
+class HeaderColumns {
+ public:
+  explicit HeaderColumns(TrcText& text) : path_(text.path) {
+    text.RequireLine(2, "header names line (DataRate, CameraRate, NumFrames, ...)");
+    SplitTabs(text.line.text, names_);
+    text.RequireLine(3, "header values line");
+    SplitTabs(text.line.text, values_);
+  }
+
+  /// The column of `key`, −1 if there is none and it is not `required`.
+  int Column(std::string_view key, bool required) const {
+    for (std::size_t i = 0; i < names_.size(); ++i) {
+      if (names_[i] == key) {
+        if (i >= values_.size() || values_[i].empty()) {
+          throw InputError(Where(path_, 3, static_cast<int>(i) + 1) + ": no value for " +
                            std::string(key));
         }
         return static_cast<int>(i);
       }
     }
     if (required) {
-      throw InputError(Where(path, 2) + ": the header has no " + std::string(key) + " column");
+      throw InputError(Where(path_, 2) + ": the header has no " + std::string(key) + " column");
     }
     return -1;
-  };
+  }
 
-  MarkerCapture capture;
-  capture.path = path;
-  capture.format = "TRC";
-  capture.up_axis = 'y';
+  std::string_view Value(int column) const { return values_[column]; }
 
-  const int rate_column = header("DataRate", true);
-  capture.rate_hz = NumberCell(values[rate_column], path, 3, rate_column + 1, "DataRate");
+  /// The value in `column` as a finite number.
+  double Number(int column, std::string_view what) const {
+    return NumberCell(values_[column], path_, 3, column + 1, what);
+  }
+
+ private:
+  const std::string& path_;
+  std::vector<std::string_view> names_;
+  std::vector<std::string_view> values_;
+};
+
+/// What the reader takes from the header besides the capture's own fields.
+struct TrcHeader {
+  int marker_count = 0;
+  long long declared_frames = -1;  ///< NumFrames, −1 when the header has none
+  double metres_per_unit = 0.0;
+};
+
+/// Line 1: PathFileType 4 (X/Y/Z) <name>.
+void ReadFileType(TrcText& text) {
+  text.RequireLine(1, "'PathFileType' line");
+  SplitTabs(text.line.text, text.cells);
+  if (text.cells.empty() || text.cells[0] != "PathFileType") {
+    throw InputError(Where(text.path, 1) + ": expected 'PathFileType' to start a TRC file, got '" +
+                     std::string(Trim(text.line.text.substr(0, 40))) + "'");
+  }
+}
+
+/// Lines 2 and 3: DataRate, NumMarkers, NumFrames (optional) and Units.
+TrcHeader ReadHeader(TrcText& text, MarkerCapture& capture) {
+  const HeaderColumns header(text);
+  const std::string& path = text.path;
+  TrcHeader out;
+
+  const int rate_column = header.Column("DataRate", true);
+  capture.rate_hz = header.Number(rate_column, "DataRate");
   if (capture.rate_hz <= 0.0) {
     throw InputError(Where(path, 3, rate_column + 1) + ": DataRate " +
-                     std::string(values[rate_column]) + " Hz is not positive");
+                     std::string(header.Value(rate_column)) + " Hz is not positive");
   }
 
-  const int markers_column = header("NumMarkers", true);
-  const double markers_value =
-      NumberCell(values[markers_column], path, 3, markers_column + 1, "NumMarkers");
+  const int markers_column = header.Column("NumMarkers", true);
+  const double markers_value = header.Number(markers_column, "NumMarkers");
   if (markers_value < 1.0 || markers_value != std::floor(markers_value) || markers_value > 1e6) {
     throw InputError(Where(path, 3, markers_column + 1) + ": NumMarkers '" +
-                     std::string(values[markers_column]) + "' is not a marker count");
+                     std::string(header.Value(markers_column)) + "' is not a marker count");
   }
-  const int marker_count = static_cast<int>(markers_value);
+  out.marker_count = static_cast<int>(markers_value);
 
-  const int frames_column = header("NumFrames", false);
-  long long declared_frames = -1;
+  const int frames_column = header.Column("NumFrames", false);
   if (frames_column >= 0) {
-    const double v = NumberCell(values[frames_column], path, 3, frames_column + 1, "NumFrames");
+    const double v = header.Number(frames_column, "NumFrames");
     if (v < 0.0 || v != std::floor(v)) {
       throw InputError(Where(path, 3, frames_column + 1) + ": NumFrames '" +
-                       std::string(values[frames_column]) + "' is not a frame count");
+                       std::string(header.Value(frames_column)) + "' is not a frame count");
     }
-    declared_frames = static_cast<long long>(std::min(v, 9e18));
+    out.declared_frames = static_cast<long long>(std::min(v, 9e18));
   }
 
-  const int units_column = header("Units", true);
-  capture.units = std::string(values[units_column]);
-  const double metres_per_unit = MetresPerUnit(capture.units);
-  if (metres_per_unit == 0.0) {
+  const int units_column = header.Column("Units", true);
+  capture.units = std::string(header.Value(units_column));
+  out.metres_per_unit = MetresPerUnit(capture.units);
+  if (out.metres_per_unit == 0.0) {
     throw InputError(Where(path, 3, units_column + 1) + ": unknown Units '" + capture.units +
                      "' (expected mm, cm or m)");
   }
+  return out;
+}
 
-  // Line 4: Frame# Time then one label every 3 columns. The label count is checked against
-  // NumMarkers before anything is sized from it.
-  require_line(4, "marker label line (Frame#, Time, labels)");
-  SplitTabs(line.text, cells);
+/// Line 4: Frame# Time then one label every 3 columns. The label count is checked against
+/// NumMarkers before anything is sized from it.
+void ReadLabels(TrcText& text, int marker_count, MarkerCapture& capture) {
+  text.RequireLine(4, "marker label line (Frame#, Time, labels)");
+  const std::vector<std::string_view>& cells = text.cells;
+  SplitTabs(text.line.text, text.cells);
   if (cells.size() < 2 || cells[0] != "Frame#") {
-    throw InputError(Where(path, 4) + ": expected 'Frame#' and 'Time' to start the label line");
+    throw InputError(Where(text.path, 4) +
+                     ": expected 'Frame#' and 'Time' to start the label line");
   }
-  const int label_line = line.number;
+  const int label_line = text.line.number;
   int labels_present = 0;
   for (std::size_t i = 2; i < cells.size(); ++i) {
     if (!cells[i].empty()) ++labels_present;
   }
   if (labels_present != marker_count) {
-    throw InputError(Where(path, label_line) + ": NumMarkers is " + std::to_string(marker_count) +
-                     " but the label line names " + std::to_string(labels_present) + " markers");
+    throw InputError(Where(text.path, label_line) + ": NumMarkers is " +
+                     std::to_string(marker_count) + " but the label line names " +
+                     std::to_string(labels_present) + " markers");
   }
   capture.labels.reserve(marker_count);
   for (int k = 0; k < marker_count; ++k) {
     const std::size_t column = 2 + 3 * static_cast<std::size_t>(k);
     if (column >= cells.size() || cells[column].empty()) {
-      throw InputError(Where(path, label_line, static_cast<int>(column) + 1) +
+      throw InputError(Where(text.path, label_line, static_cast<int>(column) + 1) +
                        ": expected the label of marker " + std::to_string(k + 1) +
                        " (one label every 3 columns)");
     }
     capture.labels.emplace_back(cells[column]);
   }
   capture.types.assign(marker_count, PointType::kMarker);
+}
 
-  // Line 5: X1 Y1 Z1 ... (not needed beyond its presence).
-  require_line(5, "coordinate line (X1, Y1, Z1, ...)");
-
-  // Rows. Blank lines are skipped (OpenSim writes one after line 5; editors leave some at the
-  // end). The row count is unknown until read, so the reservation is bounded by the text left.
-  const std::size_t expected_cells = 2 + 3 * static_cast<std::size_t>(marker_count);
-  const std::size_t max_rows = reader.remaining() / (2 * expected_cells) + 1;
-  std::size_t reserve_rows = max_rows;
-  if (declared_frames >= 0 && static_cast<std::size_t>(declared_frames) < reserve_rows) {
-    reserve_rows = static_cast<std::size_t>(declared_frames);
-  }
-  capture.positions.reserve(reserve_rows * marker_count);
+/// What the data rows held besides the positions.
+struct TrcRows {
   std::vector<double> times;
-  times.reserve(reserve_rows);
+  bool blank_inside = false;  ///< blank lines between data rows
+  long long missing_samples = 0;
+};
+
+/// One data row, already split into `text.cells`: its time and every marker's position.
+void ReadRow(const TrcText& text, const TrcHeader& header, MarkerCapture& capture, TrcRows& rows) {
+  const std::vector<std::string_view>& cells = text.cells;
+  const std::string& path = text.path;
+  const int number = text.line.number;
+  const double frame_number = NumberCell(cells[0], path, number, 1, "Frame#");
+  if (rows.times.empty()) {
+    if (frame_number != std::floor(frame_number) || std::fabs(frame_number) > 2e9) {
+      throw InputError(Where(path, number, 1) + ": Frame# '" + std::string(cells[0]) +
+                       "' is not a frame number");
+    }
+    capture.first_frame = static_cast<int>(frame_number);
+  }
+  rows.times.push_back(NumberCell(cells[1], path, number, 2, "Time"));
   const Eigen::Vector3d missing =
       Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  bool blank_inside = false;
-  bool blank_seen = false;
-  long long missing_samples = 0;
-  while (reader.next(line)) {
-    if (IsBlank(line.text)) {
-      if (!times.empty()) blank_seen = true;
+  for (int k = 0; k < header.marker_count; ++k) {
+    const std::size_t c = 2 + 3 * static_cast<std::size_t>(k);
+    if (cells[c].empty() || cells[c + 1].empty() || cells[c + 2].empty()) {
+      // Any empty coordinate makes the whole sample missing, as OpenSim reads it.
+      capture.positions.push_back(missing);
+      ++rows.missing_samples;
       continue;
     }
-    if (blank_seen) blank_inside = true;
-    SplitTabs(line.text, cells);
+    Eigen::Vector3d p;
+    for (int axis = 0; axis < 3; ++axis) {
+      double v = 0.0;
+      if (!ParseFinite(cells[c + axis], v)) {
+        throw InputError(Where(path, number, static_cast<int>(c + axis) + 1) + ": " +
+                         capture.labels[k] + " " + "XYZ"[axis] + ": '" +
+                         std::string(cells[c + axis]) + "' is not a finite number");
+      }
+      p[axis] = v * header.metres_per_unit;
+    }
+    capture.positions.push_back(p);
+  }
+}
+
+/// Line 5, X1 Y1 Z1 ... (not needed beyond its presence), then the rows. Blank lines are
+/// skipped (OpenSim writes one after line 5; editors leave some at the end). The row count is
+/// unknown until read, so the reservation is bounded by the text left.
+TrcRows ReadRows(TrcText& text, const TrcHeader& header, MarkerCapture& capture) {
+  text.RequireLine(5, "coordinate line (X1, Y1, Z1, ...)");
+  const int marker_count = header.marker_count;
+  const std::size_t expected_cells = 2 + 3 * static_cast<std::size_t>(marker_count);
+  const std::size_t max_rows = text.reader.remaining() / (2 * expected_cells) + 1;
+  std::size_t reserve_rows = max_rows;
+  if (header.declared_frames >= 0 &&
+      static_cast<std::size_t>(header.declared_frames) < reserve_rows) {
+    reserve_rows = static_cast<std::size_t>(header.declared_frames);
+  }
+  capture.positions.reserve(reserve_rows * marker_count);
+  TrcRows rows;
+  rows.times.reserve(reserve_rows);
+  bool blank_seen = false;
+  while (text.reader.next(text.line)) {
+    if (IsBlank(text.line.text)) {
+      if (!rows.times.empty()) blank_seen = true;
+      continue;
+    }
+    if (blank_seen) rows.blank_inside = true;
+    std::vector<std::string_view>& cells = text.cells;
+    SplitTabs(text.line.text, cells);
     // Trailing empty cells (a trailing tab) beyond the expected count are not data.
     while (cells.size() > expected_cells && cells.back().empty()) cells.pop_back();
     if (cells.size() != expected_cells) {
-      throw InputError(Where(path, line.number) + ": expected " + std::to_string(expected_cells) +
+      throw InputError(Where(text.path, text.line.number) + ": expected " +
+                       std::to_string(expected_cells) +
                        " cells (Frame#, Time and 3 per marker for " + std::to_string(marker_count) +
                        " markers), got " + std::to_string(cells.size()));
     }
-    const double frame_number = NumberCell(cells[0], path, line.number, 1, "Frame#");
-    if (times.empty()) {
-      if (frame_number != std::floor(frame_number) || std::fabs(frame_number) > 2e9) {
-        throw InputError(Where(path, line.number, 1) + ": Frame# '" + std::string(cells[0]) +
-                         "' is not a frame number");
-      }
-      capture.first_frame = static_cast<int>(frame_number);
-    }
-    times.push_back(NumberCell(cells[1], path, line.number, 2, "Time"));
-    for (int k = 0; k < marker_count; ++k) {
-      const std::size_t c = 2 + 3 * static_cast<std::size_t>(k);
-      if (cells[c].empty() || cells[c + 1].empty() || cells[c + 2].empty()) {
-        // Any empty coordinate makes the whole sample missing, as OpenSim reads it.
-        capture.positions.push_back(missing);
-        ++missing_samples;
-        continue;
-      }
-      Eigen::Vector3d p;
-      for (int axis = 0; axis < 3; ++axis) {
-        double v = 0.0;
-        if (!ParseFinite(cells[c + axis], v)) {
-          throw InputError(Where(path, line.number, static_cast<int>(c + axis) + 1) + ": " +
-                           capture.labels[k] + " " + "XYZ"[axis] + ": '" +
-                           std::string(cells[c + axis]) + "' is not a finite number");
-        }
-        p[axis] = v * metres_per_unit;
-      }
-      capture.positions.push_back(p);
-    }
+    ReadRow(text, header, capture, rows);
   }
+  return rows;
+}
 
+/// What the reader did that the file did not say outright.
+void AddNotes(const TrcHeader& header, const TrcRows& read, MarkerCapture& capture) {
+  const std::vector<double>& times = read.times;
   const long long rows = static_cast<long long>(times.size());
-  if (declared_frames >= 0 && declared_frames != rows) {
-    capture.notes.push_back("header says NumFrames " + std::to_string(declared_frames) +
+  if (header.declared_frames >= 0 && header.declared_frames != rows) {
+    capture.notes.push_back("header says NumFrames " + std::to_string(header.declared_frames) +
                             ", the file has " + std::to_string(rows) + " rows: read " +
                             std::to_string(rows));
   }
-  if (blank_inside) {
+  if (read.blank_inside) {
     capture.notes.push_back("blank lines between data rows were skipped");
   }
-  if (missing_samples > 0) {
-    capture.notes.push_back(std::to_string(missing_samples) +
+  if (read.missing_samples > 0) {
+    capture.notes.push_back(std::to_string(read.missing_samples) +
                             " marker samples are empty cells: read as missing");
   }
   // The time column is rounded (3 decimals in MOTEK files), so the rate comes from DataRate; the
@@ -352,6 +408,23 @@ MarkerCapture ParseTrc(std::string_view text, const std::string& path) {
                               FormatDouble(worst) + " s: used DataRate");
     }
   }
+}
+
+}  // namespace
+
+MarkerCapture ReadTrc(const std::string& path) { return ParseTrc(ReadFileBytes(path), path); }
+
+MarkerCapture ParseTrc(std::string_view text, const std::string& path) {
+  TrcText trc(text, path);
+  ReadFileType(trc);
+  MarkerCapture capture;
+  capture.path = path;
+  capture.format = "TRC";
+  capture.up_axis = 'y';
+  const TrcHeader header = ReadHeader(trc, capture);
+  ReadLabels(trc, header.marker_count, capture);
+  const TrcRows rows = ReadRows(trc, header, capture);
+  AddNotes(header, rows, capture);
   return capture;
 }
 
