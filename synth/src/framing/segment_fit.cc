@@ -1,6 +1,6 @@
-#include <humsynth/synth/model/body_model.h>
 #include <humsynth/synth/base/input_error.h>
 #include <humsynth/synth/framing/segment_fit.h>
+#include <humsynth/synth/model/body_model.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -145,8 +145,6 @@ SegmentFrames FitSegmentFrames(const MarkerCapture& capture, const MarkerSet& se
 
 namespace {
 
-// The fit itself, for a marker set whose two-marker segments were already completed (or could
-// not be); `messages` are what the completion said.
 // Faster than a body segment turns: the quickest human motions (a pitcher's shoulder, a kick)
 // reach some tens of rad/s for a moment; 50 rad/s between two frames is a frame that jumped.
 constexpr double kJumpRadPerSecond = 50.0;
@@ -176,25 +174,47 @@ std::string JumpMessage(const SegmentTrack& track, const std::vector<std::string
          ") fix its roll poorly or swap labels there, and the joints on it jump with it";
 }
 
-SegmentFrames FitClusters(const MarkerCapture& capture, const MarkerSet& set,
-                          const SegmentFitOptions& options, std::vector<std::string> messages) {
-  SegmentFrames out;
-  out.messages = std::move(messages);
-  out.source = capture.path;
-  out.rate_hz = capture.rate_hz;
-  out.frame_count = capture.FrameCount();
-  const int frames = out.frame_count;
-  const Eigen::Matrix3d to_world = UpAxisRotation(options.up ? options.up : capture.up_axis);
+// The capture's positions in the world frame, once, so every segment reads the same converted
+// data.
+class WorldPositions {
+ public:
+  WorldPositions(const MarkerCapture& capture, const Eigen::Matrix3d& to_world)
+      : world_(capture.positions.size()), stride_(capture.PointCount()) {
+    for (std::size_t i = 0; i < world_.size(); ++i) world_[i] = to_world * capture.positions[i];
+  }
+  const Eigen::Vector3d& at(int frame, int point) const {
+    return world_[static_cast<std::size_t>(frame) * stride_ + point];
+  }
+  bool Visible(int frame, int point) const { return !at(frame, point).hasNaN(); }
 
-  // World positions once, so every segment reads the same converted data.
-  std::vector<Eigen::Vector3d> world(capture.positions.size());
-  for (std::size_t i = 0; i < world.size(); ++i) world[i] = to_world * capture.positions[i];
-  const int stride = capture.PointCount();
-  auto at = [&](int frame, int point) -> const Eigen::Vector3d& {
-    return world[static_cast<std::size_t>(frame) * stride + point];
-  };
-  auto visible = [&](int frame, int point) { return !at(frame, point).hasNaN(); };
+  // A segment can be fitted in a frame when ≥ 3 of its markers are visible there and they are
+  // not on a line (the spread test of Fit); the reference frame needs every cluster fittable.
+  bool Fittable(const Cluster& c, int frame, double min_spread) const {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+    int n = 0;
+    for (int p : c.points) {
+      if (!Visible(frame, p)) continue;
+      const Eigen::Vector3d& x = at(frame, p);
+      sum += x;
+      outer += x * x.transpose();
+      ++n;
+    }
+    if (n < 3) return false;
+    const Eigen::Vector3d mean = sum / n;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread;
+    spread.computeDirect(outer / n - mean * mean.transpose(), Eigen::EigenvaluesOnly);
+    return spread.eigenvalues()[1] >= min_spread * min_spread;
+  }
 
+ private:
+  std::vector<Eigen::Vector3d> world_;
+  int stride_;
+};
+
+// Each segment of the marker set with at least 3 of its markers in the file.
+std::vector<Cluster> GatherClusters(const MarkerCapture& capture, const MarkerSet& set,
+                                    std::vector<std::string>& messages) {
   std::vector<Cluster> clusters;
   for (const auto& segment : Segments()) {
     const std::vector<std::string>* labels = set.find(segment.name);
@@ -211,200 +231,222 @@ SegmentFrames FitClusters(const MarkerCapture& capture, const MarkerSet& set,
       }
     }
     if (cluster.points.empty()) {
-      out.messages.push_back(segment.name + ": none of its markers (" + Join(absent) +
-                             ") in the file: not tracked");
+      messages.push_back(segment.name + ": none of its markers (" + Join(absent) +
+                         ") in the file: not tracked");
       continue;
     }
     if (!absent.empty()) {
-      out.messages.push_back(segment.name + ": marker" + (absent.size() > 1 ? "s " : " ") +
-                             Join(absent) + " not in the file");
+      messages.push_back(segment.name + ": marker" + (absent.size() > 1 ? "s " : " ") +
+                         Join(absent) + " not in the file");
     }
     if (cluster.points.size() < 3) {
-      out.messages.push_back(segment.name + ": " + std::to_string(cluster.points.size()) +
-                             " of its markers in the file (" + Join(cluster.labels) +
-                             "), at least 3 needed: not tracked");
+      messages.push_back(segment.name + ": " + std::to_string(cluster.points.size()) +
+                         " of its markers in the file (" + Join(cluster.labels) +
+                         "), at least 3 needed: not tracked");
       continue;
     }
     clusters.push_back(std::move(cluster));
   }
+  return clusters;
+}
 
-  // A segment can be fitted in a frame when ≥ 3 of its markers are visible there and they are not
-  // on a line (the spread test of Fit); the reference frame needs every cluster fittable.
-  auto fittable = [&](const Cluster& c, int frame) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-    int n = 0;
-    for (int p : c.points) {
-      if (!visible(frame, p)) continue;
-      const Eigen::Vector3d& x = at(frame, p);
-      sum += x;
-      outer += x * x.transpose();
-      ++n;
-    }
-    if (n < 3) return false;
-    const Eigen::Vector3d mean = sum / n;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread;
-    spread.computeDirect(outer / n - mean * mean.transpose(), Eigen::EigenvaluesOnly);
-    return spread.eigenvalues()[1] >= options.min_spread_m * options.min_spread_m;
-  };
+// The clusters that can be fitted in some frame.
+std::vector<Cluster> KeepFittable(std::vector<Cluster>& clusters, const WorldPositions& world,
+                                  int frames, double min_spread,
+                                  std::vector<std::string>& messages) {
   std::vector<Cluster> kept;
   for (Cluster& c : clusters) {
     bool any = false;
-    for (int f = 0; f < frames && !any; ++f) any = fittable(c, f);
+    for (int f = 0; f < frames && !any; ++f) any = world.Fittable(c, f, min_spread);
     if (any) {
       kept.push_back(std::move(c));
     } else {
-      out.messages.push_back(c.segment +
-                             ": never 3 markers visible off a line in one frame: not tracked");
+      messages.push_back(c.segment +
+                         ": never 3 markers visible off a line in one frame: not tracked");
     }
   }
-  clusters = std::move(kept);
+  return kept;
+}
+
+// The reference frame the options name, which must show every cluster.
+int NamedReference(const MarkerCapture& capture, const std::vector<Cluster>& clusters,
+                   const WorldPositions& world, int frames, const SegmentFitOptions& options) {
+  const int reference = *options.reference_frame;
+  if (reference < 0 || reference >= frames) {
+    throw InputError(capture.path + ": --reference-frame " + std::to_string(reference) +
+                     " is outside the capture's frames 0.." + std::to_string(frames - 1));
+  }
+  for (const Cluster& c : clusters) {
+    if (!world.Fittable(c, reference, options.min_spread_m)) {
+      throw InputError(capture.path + ": frame " + std::to_string(reference) + ": segment " +
+                       c.segment +
+                       " has fewer than 3 visible markers off a line there, so it cannot be "
+                       "the reference frame");
+    }
+  }
+  return reference;
+}
+
+// The first frame that shows every cluster. When none does, the one that shows the most, and
+// the clusters it does not show are left out.
+int ChooseReference(std::vector<Cluster>& clusters, const WorldPositions& world, int frames,
+                    double min_spread, std::vector<std::string>& messages) {
+  int reference = -1;
+  for (int f = 0; f < frames && reference < 0; ++f) {
+    bool all = true;
+    for (const Cluster& c : clusters) all = all && world.Fittable(c, f, min_spread);
+    if (all) reference = f;
+  }
+  if (reference >= 0) return reference;
+  int best = -1, best_count = -1;
+  for (int f = 0; f < frames; ++f) {
+    int n = 0;
+    for (const Cluster& c : clusters) n += world.Fittable(c, f, min_spread);
+    if (n > best_count) best = f, best_count = n;
+  }
+  reference = best;
+  std::vector<Cluster> seen;
+  for (Cluster& c : clusters) {
+    if (world.Fittable(c, reference, min_spread)) {
+      seen.push_back(std::move(c));
+    } else {
+      messages.push_back(c.segment + ": not visible at reference frame " +
+                         std::to_string(reference) +
+                         " (no frame shows every segment): not tracked");
+    }
+  }
+  clusters = std::move(seen);
+  return reference;
+}
+
+// The cluster's shape at the reference frame. A marker hidden there is carried back from the
+// nearest frame that sees it and at least 3 of the markers known at the reference; one never
+// seen so is left out.
+void ReferenceShape(Cluster& c, const WorldPositions& world, int reference, int frames,
+                    double min_spread, std::vector<std::string>& messages) {
+  const int n = static_cast<int>(c.points.size());
+  c.reference.assign(n, Eigen::Vector3d::Zero());
+  c.known.assign(n, false);
+  for (int k = 0; k < n; ++k) {
+    if (world.Visible(reference, c.points[k])) {
+      c.reference[k] = world.at(reference, c.points[k]);
+      c.known[k] = true;
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    if (c.known[k]) continue;
+    for (int d = 1; d < frames && !c.known[k]; ++d) {
+      for (int f : {reference - d, reference + d}) {
+        if (f < 0 || f >= frames || c.known[k] || !world.Visible(f, c.points[k])) continue;
+        std::vector<Eigen::Vector3d> a, b;
+        for (int j = 0; j < n; ++j) {
+          if (c.known[j] && world.Visible(f, c.points[j])) {
+            a.push_back(c.reference[j]);
+            b.push_back(world.at(f, c.points[j]));
+          }
+        }
+        const RigidFit fit = Fit(b.data(), a.data(), static_cast<int>(a.size()),
+                                 min_spread);  // frame f → reference
+        if (!fit.valid) continue;
+        c.reference[k] = fit.rotation * world.at(f, c.points[k]) + fit.translation;
+        c.known[k] = true;
+      }
+    }
+  }
+  std::vector<std::string> dropped;
+  for (int k = n - 1; k >= 0; --k) {
+    if (c.known[k]) continue;
+    dropped.push_back(c.labels[k]);
+    c.points.erase(c.points.begin() + k);
+    c.labels.erase(c.labels.begin() + k);
+    c.reference.erase(c.reference.begin() + k);
+    c.known.erase(c.known.begin() + k);
+  }
+  if (!dropped.empty()) {
+    messages.push_back(c.segment + ": marker" + (dropped.size() > 1 ? "s " : " ") + Join(dropped) +
+                       " never seen together with 3 others: left out of the cluster");
+  }
+  c.centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : c.reference) c.centroid += p;
+  c.centroid /= static_cast<double>(c.reference.size());
+}
+
+// The segment's frame in every frame where its cluster can be fitted, and its markers' mean
+// shape in the segment frame.
+SegmentTrack Track(const Cluster& c, const WorldPositions& world, int reference, int frames,
+                   double min_spread) {
+  SegmentTrack track;
+  track.name = c.segment;
+  track.markers = c.labels;
+  track.pose.assign(frames, DualQuaterniond::Identity());
+  track.tracked.assign(frames, 0);
+  track.residual_m.assign(frames, kNaN);
+  const int n = static_cast<int>(c.points.size());
+  std::vector<Eigen::Vector3d> a(n), b(n);
+  std::vector<Eigen::Vector3d> shape_sum(n, Eigen::Vector3d::Zero());
+  std::vector<int> shape_count(n, 0);
+  for (int f = 0; f < frames; ++f) {
+    int m = 0;
+    for (int k = 0; k < n; ++k) {
+      if (!world.Visible(f, c.points[k])) continue;
+      a[m] = c.reference[k];
+      b[m] = world.at(f, c.points[k]);
+      ++m;
+    }
+    const RigidFit fit = Fit(a.data(), b.data(), m, min_spread);
+    if (!fit.valid) continue;
+    // The segment frame sits at the reference centroid, world-aligned at the reference.
+    track.pose[f] = DualQuaterniond::FromRotationTranslation(
+        fit.rotation, fit.rotation * c.centroid + fit.translation);
+    track.tracked[f] = 1;
+    track.residual_m[f] = fit.rms_m;
+    if (f == reference) continue;  // the reference frame's own noise is what the mean removes
+    const Eigen::Quaterniond back = fit.rotation.conjugate();
+    for (int k = 0; k < n; ++k) {
+      if (!world.Visible(f, c.points[k])) continue;
+      shape_sum[k] += back * (world.at(f, c.points[k]) - fit.translation);
+      ++shape_count[k];
+    }
+  }
+  track.marker_shape.resize(n);
+  track.reference_markers.resize(n);
+  for (int k = 0; k < n; ++k) {
+    track.marker_shape[k] =
+        shape_count[k] ? Eigen::Vector3d(shape_sum[k] / shape_count[k]) : c.reference[k];
+    track.reference_markers[k] = world.Visible(reference, c.points[k])
+                                     ? world.at(reference, c.points[k])
+                                     : Eigen::Vector3d::Constant(kNaN);
+  }
+  return track;
+}
+
+// The fit itself, for a marker set whose two-marker segments were already completed (or could
+// not be); `messages` are what the completion said.
+SegmentFrames FitClusters(const MarkerCapture& capture, const MarkerSet& set,
+                          const SegmentFitOptions& options, std::vector<std::string> messages) {
+  SegmentFrames out;
+  out.messages = std::move(messages);
+  out.source = capture.path;
+  out.rate_hz = capture.rate_hz;
+  out.frame_count = capture.FrameCount();
+  const int frames = out.frame_count;
+  const double min_spread = options.min_spread_m;
+  const WorldPositions world(capture, UpAxisRotation(options.up ? options.up : capture.up_axis));
+
+  std::vector<Cluster> clusters = GatherClusters(capture, set, out.messages);
+  clusters = KeepFittable(clusters, world, frames, min_spread, out.messages);
   if (clusters.empty()) {
     throw InputError(capture.path + ": no segment of marker set '" + set.name +
                      "' can be tracked (see the messages above for each segment)");
   }
-
-  int reference = -1;
-  if (options.reference_frame) {
-    reference = *options.reference_frame;
-    if (reference < 0 || reference >= frames) {
-      throw InputError(capture.path + ": --reference-frame " + std::to_string(reference) +
-                       " is outside the capture's frames 0.." + std::to_string(frames - 1));
-    }
-    for (const Cluster& c : clusters) {
-      if (!fittable(c, reference)) {
-        throw InputError(capture.path + ": frame " + std::to_string(reference) + ": segment " +
-                         c.segment +
-                         " has fewer than 3 visible markers off a line there, so it cannot be "
-                         "the reference frame");
-      }
-    }
-  } else {
-    for (int f = 0; f < frames && reference < 0; ++f) {
-      bool all = true;
-      for (const Cluster& c : clusters) all = all && fittable(c, f);
-      if (all) reference = f;
-    }
-    if (reference < 0) {
-      // No frame sees everything: take the one that sees the most and leave out the rest.
-      int best = -1, best_count = -1;
-      for (int f = 0; f < frames; ++f) {
-        int n = 0;
-        for (const Cluster& c : clusters) n += fittable(c, f);
-        if (n > best_count) best = f, best_count = n;
-      }
-      reference = best;
-      std::vector<Cluster> seen;
-      for (Cluster& c : clusters) {
-        if (fittable(c, reference)) {
-          seen.push_back(std::move(c));
-        } else {
-          out.messages.push_back(c.segment + ": not visible at reference frame " +
-                                 std::to_string(reference) +
-                                 " (no frame shows every segment): not tracked");
-        }
-      }
-      clusters = std::move(seen);
-    }
-  }
+  const int reference = options.reference_frame
+                            ? NamedReference(capture, clusters, world, frames, options)
+                            : ChooseReference(clusters, world, frames, min_spread, out.messages);
   out.reference_frame = reference;
 
-  for (Cluster& c : clusters) {
-    const int n = static_cast<int>(c.points.size());
-    c.reference.assign(n, Eigen::Vector3d::Zero());
-    c.known.assign(n, false);
-    for (int k = 0; k < n; ++k) {
-      if (visible(reference, c.points[k])) {
-        c.reference[k] = at(reference, c.points[k]);
-        c.known[k] = true;
-      }
-    }
-    // Hidden at the reference: carry the marker back from the nearest frame that sees it and at
-    // least 3 of the markers known at the reference.
-    for (int k = 0; k < n; ++k) {
-      if (c.known[k]) continue;
-      for (int d = 1; d < frames && !c.known[k]; ++d) {
-        for (int f : {reference - d, reference + d}) {
-          if (f < 0 || f >= frames || c.known[k] || !visible(f, c.points[k])) continue;
-          std::vector<Eigen::Vector3d> a, b;
-          for (int j = 0; j < n; ++j) {
-            if (c.known[j] && visible(f, c.points[j])) {
-              a.push_back(c.reference[j]);
-              b.push_back(at(f, c.points[j]));
-            }
-          }
-          const RigidFit fit = Fit(b.data(), a.data(), static_cast<int>(a.size()),
-                                   options.min_spread_m);  // frame f → reference
-          if (!fit.valid) continue;
-          c.reference[k] = fit.rotation * at(f, c.points[k]) + fit.translation;
-          c.known[k] = true;
-        }
-      }
-    }
-    std::vector<std::string> dropped;
-    for (int k = n - 1; k >= 0; --k) {
-      if (c.known[k]) continue;
-      dropped.push_back(c.labels[k]);
-      c.points.erase(c.points.begin() + k);
-      c.labels.erase(c.labels.begin() + k);
-      c.reference.erase(c.reference.begin() + k);
-      c.known.erase(c.known.begin() + k);
-    }
-    if (!dropped.empty()) {
-      out.messages.push_back(c.segment + ": marker" + (dropped.size() > 1 ? "s " : " ") +
-                             Join(dropped) +
-                             " never seen together with 3 others: left out of the cluster");
-    }
-    c.centroid = Eigen::Vector3d::Zero();
-    for (const auto& p : c.reference) c.centroid += p;
-    c.centroid /= static_cast<double>(c.reference.size());
-  }
-
-  std::vector<Eigen::Vector3d> a, b;
+  for (Cluster& c : clusters) ReferenceShape(c, world, reference, frames, min_spread, out.messages);
   for (const Cluster& c : clusters) {
-    SegmentTrack track;
-    track.name = c.segment;
-    track.markers = c.labels;
-    track.pose.assign(frames, DualQuaterniond::Identity());
-    track.tracked.assign(frames, 0);
-    track.residual_m.assign(frames, kNaN);
-    const int n = static_cast<int>(c.points.size());
-    a.resize(n);
-    b.resize(n);
-    std::vector<Eigen::Vector3d> shape_sum(n, Eigen::Vector3d::Zero());
-    std::vector<int> shape_count(n, 0);
-    for (int f = 0; f < frames; ++f) {
-      int m = 0;
-      for (int k = 0; k < n; ++k) {
-        if (!visible(f, c.points[k])) continue;
-        a[m] = c.reference[k];
-        b[m] = at(f, c.points[k]);
-        ++m;
-      }
-      const RigidFit fit = Fit(a.data(), b.data(), m, options.min_spread_m);
-      if (!fit.valid) continue;
-      // The segment frame sits at the reference centroid, world-aligned at the reference.
-      track.pose[f] = DualQuaterniond::FromRotationTranslation(
-          fit.rotation, fit.rotation * c.centroid + fit.translation);
-      track.tracked[f] = 1;
-      track.residual_m[f] = fit.rms_m;
-      if (f == reference) continue;  // the reference frame's own noise is what the mean removes
-      const Eigen::Quaterniond back = fit.rotation.conjugate();
-      for (int k = 0; k < n; ++k) {
-        if (!visible(f, c.points[k])) continue;
-        shape_sum[k] += back * (at(f, c.points[k]) - fit.translation);
-        ++shape_count[k];
-      }
-    }
-    track.marker_shape.resize(n);
-    track.reference_markers.resize(n);
-    for (int k = 0; k < n; ++k) {
-      track.marker_shape[k] =
-          shape_count[k] ? Eigen::Vector3d(shape_sum[k] / shape_count[k]) : c.reference[k];
-      track.reference_markers[k] = visible(reference, c.points[k])
-                                       ? at(reference, c.points[k])
-                                       : Eigen::Vector3d::Constant(kNaN);
-    }
+    SegmentTrack track = Track(c, world, reference, frames, min_spread);
     if (std::string jumps = JumpMessage(track, c.labels, capture); !jumps.empty()) {
       out.messages.push_back(std::move(jumps));
     }
