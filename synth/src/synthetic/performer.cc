@@ -16,7 +16,7 @@ constexpr double kDeg = kPi / 180.0;
 constexpr int kMarkersPerSegment = 4;
 
 // One hinge's motion: θ(t) = Σ a·(sin(2πft + φ) − sin φ), zero at t = 0 so that frame 0 is the
-// reference configuration, as DESIGN.md defines it.
+// reference configuration, as docs/file-formats.md defines it.
 struct Wave {
   double amplitude = 0.0;
   double frequency = 0.0;
@@ -340,16 +340,12 @@ void PerformerOptions::Validate() const {
     fail("--rate must be 1..10000 Hz, got " + std::to_string(rate_hz));
 }
 
-Performer GeneratePerformer(const PerformerOptions& options) {
-  options.Validate();
-  Random random(options.seed);
-  Performer out;
-  out.options = options;
-  const Body body = MakeBody(random);
-  const MotionStyle style = StyleOf(options.motion);
+namespace {
 
-  // --- The true skeleton at the reference pose.
-  Skeleton& truth = out.truth;
+// The true skeleton at the reference pose: the default joints at the body's joint centres, with
+// axes drawn for each joint type.
+Skeleton TrueSkeleton(const Body& body, const PerformerOptions& options, Random& random) {
+  Skeleton truth;
   truth.source = "generated:" + std::string(PerformerMotionName(options.motion)) + ":seed" +
                  std::to_string(options.seed);
   truth.segments = Segments();
@@ -373,10 +369,13 @@ Performer GeneratePerformer(const PerformerOptions& options) {
     joint.joint().Validate(1e-9);
     truth.joints.push_back(std::move(joint));
   }
-  const std::vector<std::string> hinges = truth.HingeNames();
-  const std::size_t hinge_count = hinges.size();
+  return truth;
+}
 
-  // --- Hinge motions, one per hinge. Gait couples the legs and arms to one stride phase.
+// Hinge motions, one per hinge in the skeleton's hinge order. Gait couples the legs and arms to
+// one stride phase.
+std::vector<HingeMotion> HingeMotions(const Skeleton& truth, const MotionStyle& style,
+                                      PerformerMotion motion, Random& random) {
   std::vector<HingeMotion> motions;
   const double stride_hz = random.Uniform(0.85, 0.95);
   for (const SkeletonJoint& joint : truth.joints) {
@@ -402,7 +401,7 @@ Performer GeneratePerformer(const PerformerOptions& options) {
           break;
       }
       HingeMotion m;
-      if (IsGait(options.motion) && (arm || leg) && h == 0) {
+      if (IsGait(motion) && (arm || leg) && h == 0) {
         // Flexion follows the stride; arms swing against the legs on the same side.
         const double phase =
             side_phase + (arm ? kPi : 0.0) + (joint.type == JointType::kUniversal ? 1.2 : 0.0);
@@ -417,11 +416,15 @@ Performer GeneratePerformer(const PerformerOptions& options) {
       motions.push_back(m);
     }
   }
-  const RootMotion root = MakeRoot(options.motion, body, random);
+  return motions;
+}
 
-  // --- Markers at the reference pose, per segment.
+using MarkerShapes = std::map<std::string, std::vector<Eigen::Vector3d>>;
+
+// Markers at the reference pose, per segment.
+MarkerShapes ReferenceMarkers(const Body& body, Random& random) {
   const double h = body.height;
-  std::map<std::string, std::vector<Eigen::Vector3d>> reference;
+  MarkerShapes reference;
   reference["pelvis"] =
       PlaceMarkers(random, body.joint.at("hip_l") * 0.5 + body.joint.at("hip_r") * 0.5,
                    body.joint.at("lumbar"), 0.09 * h);
@@ -444,23 +447,25 @@ Performer GeneratePerformer(const PerformerOptions& options) {
     reference["foot_" + s] =
         PlaceMarkers(random, body.joint.at("ankle_" + s), body.tip.at("foot_" + s), 0.03 * h);
   }
+  return reference;
+}
 
+// One segment's markers in the capture.
+struct SegmentMarkers {
+  int segment;         // index into Segments()
+  int proximal_joint;  // index into truth.joints, −1 for the pelvis
+  int first_point;
+  Eigen::Vector3d centroid;
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> sta;  // per marker: one direction per hinge
+};
+
+// Names every segment's markers in the capture and the marker set, places each segment's frame
+// site at its markers' centroid, and draws the directions its markers' soft-tissue artefact
+// moves them in.
+std::vector<SegmentMarkers> AttachMarkers(const MarkerShapes& reference, Random& random,
+                                          Performer& out) {
   MarkerCapture& capture = out.markers;
-  capture.path = "generated";
-  capture.format = "generated";
-  capture.rate_hz = options.rate_hz;
-  capture.first_frame = 1;
-  capture.units = "m";
-  capture.up_axis = 'z';
-  out.marker_set.name = "generated";
-  struct SegmentMarkers {
-    int segment;         // index into Segments()
-    int proximal_joint;  // index into truth.joints, −1 for the pelvis
-    int first_point;
-    Eigen::Vector3d centroid;
-    std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>>
-        sta;  // per marker: one direction per hinge
-  };
+  Skeleton& truth = out.truth;
   std::vector<SegmentMarkers> clusters;
   const auto& segments = Segments();
   for (std::size_t s = 0; s < segments.size(); ++s) {
@@ -476,7 +481,7 @@ Performer GeneratePerformer(const PerformerOptions& options) {
       capture.labels.push_back(label);
       capture.types.push_back(PointType::kMarker);
       labels.push_back(label);
-      c.centroid += reference[name][k];
+      c.centroid += reference.at(name)[k];
       Eigen::Matrix<double, 3, Eigen::Dynamic> directions(3, dof);
       for (int d = 0; d < dof; ++d) directions.col(d) = random.UnitVector();
       c.sta.push_back(directions);
@@ -486,21 +491,24 @@ Performer GeneratePerformer(const PerformerOptions& options) {
     out.marker_set.segments.emplace_back(name, labels);
     clusters.push_back(std::move(c));
   }
+  return clusters;
+}
 
-  // --- Motion, frame by frame.
+// Sizes the true trajectory and the true segment frames for every frame.
+void StartTruth(const PerformerOptions& options, const std::vector<SegmentMarkers>& clusters,
+                Performer& out) {
   const int frames = options.frames;
-  const int points = capture.PointCount();
-  capture.positions.assign(static_cast<std::size_t>(frames) * points, Eigen::Vector3d::Zero());
   Trajectory& trajectory = out.truth_trajectory;
-  trajectory.hinges = hinges;
+  trajectory.hinges = out.truth.HingeNames();
   trajectory.time_s.resize(frames);
   trajectory.root.resize(frames);
-  trajectory.angles.resize(static_cast<std::size_t>(frames) * hinge_count);
+  trajectory.angles.resize(static_cast<std::size_t>(frames) * trajectory.hinges.size());
   SegmentFrames& true_segments = out.true_segments;
-  true_segments.source = truth.source;
+  true_segments.source = out.truth.source;
   true_segments.rate_hz = options.rate_hz;
   true_segments.frame_count = frames;
   true_segments.reference_frame = 0;
+  const auto& segments = Segments();
   for (const SegmentMarkers& c : clusters) {
     SegmentTrack track;
     track.name = segments[c.segment].name;
@@ -508,9 +516,25 @@ Performer GeneratePerformer(const PerformerOptions& options) {
     track.tracked.assign(frames, 1);
     track.residual_m.assign(frames, 0.0);
     for (int k = 0; k < kMarkersPerSegment; ++k)
-      track.markers.push_back(capture.labels[c.first_point + k]);
+      track.markers.push_back(out.markers.labels[c.first_point + k]);
     true_segments.segments.push_back(std::move(track));
   }
+}
+
+// Motion, frame by frame: the hinges' angles, every segment's displacement down the chains,
+// and its markers with soft-tissue artefact and noise.
+void Animate(const PerformerOptions& options, const std::vector<HingeMotion>& motions,
+             const RootMotion& root, const MarkerShapes& reference,
+             const std::vector<SegmentMarkers>& clusters, Random& random, Performer& out) {
+  const Skeleton& truth = out.truth;
+  MarkerCapture& capture = out.markers;
+  Trajectory& trajectory = out.truth_trajectory;
+  SegmentFrames& true_segments = out.true_segments;
+  const auto& segments = Segments();
+  const int frames = options.frames;
+  const std::size_t hinge_count = trajectory.hinges.size();
+  capture.positions.assign(static_cast<std::size_t>(frames) * capture.PointCount(),
+                           Eigen::Vector3d::Zero());
   const Eigen::Vector3d pelvis_centroid = clusters[0].centroid;
   const double sta = options.sta_mm_per_rad * 1e-3;
   const double noise = options.noise_mm * 1e-3;
@@ -540,7 +564,7 @@ Performer GeneratePerformer(const PerformerOptions& options) {
             &angles[offset], DegreesOfFreedom(truth.joints[c.proximal_joint].type));
       }
       for (int k = 0; k < kMarkersPerSegment; ++k) {
-        Eigen::Vector3d p = d.transformPoint(reference[segments[c.segment].name][k]);
+        Eigen::Vector3d p = d.transformPoint(reference.at(segments[c.segment].name)[k]);
         if (sta > 0 && proximal.size() > 0) p += d.rotation() * (sta * (c.sta[k] * proximal));
         if (noise > 0)
           p += Eigen::Vector3d(random.Normal(noise), random.Normal(noise), random.Normal(noise));
@@ -549,26 +573,57 @@ Performer GeneratePerformer(const PerformerOptions& options) {
     }
     trajectory.root[f] = true_segments.segments[0].pose[f];
   }
+}
 
-  // --- Gaps in runs, never in the first 3 frames so frame 0 stays the reference.
-  if (options.gaps > 0 && frames > 3) {
-    const std::size_t target = static_cast<std::size_t>(options.gaps * frames * points);
-    std::vector<std::uint8_t> hidden(static_cast<std::size_t>(frames) * points, 0);
-    std::size_t count = 0;
-    for (int attempt = 0; count < target && attempt < 1'000'000; ++attempt) {
-      const int point = random.Int(0, points - 1);
-      const int start = random.Int(3, frames - 1);
-      const int length = random.Int(5, 40);
-      for (int f = start; f < std::min(frames, start + length) && count < target; ++f) {
-        std::uint8_t& flag = hidden[static_cast<std::size_t>(f) * points + point];
-        if (!flag) flag = 1, ++count;
-      }
-    }
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    for (std::size_t i = 0; i < hidden.size(); ++i) {
-      if (hidden[i]) capture.positions[i] = Eigen::Vector3d::Constant(nan);
+// Gaps in runs, never in the first 3 frames so frame 0 stays the reference.
+void HideGaps(const PerformerOptions& options, Random& random, MarkerCapture& capture) {
+  const int frames = options.frames;
+  const int points = capture.PointCount();
+  if (!(options.gaps > 0 && frames > 3)) return;
+  const std::size_t target = static_cast<std::size_t>(options.gaps * frames * points);
+  std::vector<std::uint8_t> hidden(static_cast<std::size_t>(frames) * points, 0);
+  std::size_t count = 0;
+  for (int attempt = 0; count < target && attempt < 1'000'000; ++attempt) {
+    const int point = random.Int(0, points - 1);
+    const int start = random.Int(3, frames - 1);
+    const int length = random.Int(5, 40);
+    for (int f = start; f < std::min(frames, start + length) && count < target; ++f) {
+      std::uint8_t& flag = hidden[static_cast<std::size_t>(f) * points + point];
+      if (!flag) flag = 1, ++count;
     }
   }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < hidden.size(); ++i) {
+    if (hidden[i]) capture.positions[i] = Eigen::Vector3d::Constant(nan);
+  }
+}
+
+}  // namespace
+
+Performer GeneratePerformer(const PerformerOptions& options) {
+  options.Validate();
+  Random random(options.seed);
+  Performer out;
+  out.options = options;
+  const Body body = MakeBody(random);
+  const MotionStyle style = StyleOf(options.motion);
+  out.truth = TrueSkeleton(body, options, random);
+  const std::vector<HingeMotion> motions = HingeMotions(out.truth, style, options.motion, random);
+  const RootMotion root = MakeRoot(options.motion, body, random);
+  const MarkerShapes reference = ReferenceMarkers(body, random);
+
+  MarkerCapture& capture = out.markers;
+  capture.path = "generated";
+  capture.format = "generated";
+  capture.rate_hz = options.rate_hz;
+  capture.first_frame = 1;
+  capture.units = "m";
+  capture.up_axis = 'z';
+  out.marker_set.name = "generated";
+  const std::vector<SegmentMarkers> clusters = AttachMarkers(reference, random, out);
+  StartTruth(options, clusters, out);
+  Animate(options, motions, root, reference, clusters, random, out);
+  HideGaps(options, random, capture);
   return out;
 }
 
