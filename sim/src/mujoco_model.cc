@@ -40,6 +40,34 @@ ModelPtr Compile(const char* filename, const mjVFS* vfs, const std::string& name
   return model;
 }
 
+// MuJoCo's virtual file system, emptied on every way out. mjVFS holds fixed arrays of about 2 MB:
+// too big for the stack.
+class VirtualFiles {
+ public:
+  VirtualFiles() : vfs_(std::make_unique<mjVFS>()) { mj_defaultVFS(vfs_.get()); }
+  ~VirtualFiles() { mj_deleteVFS(vfs_.get()); }
+  VirtualFiles(const VirtualFiles&) = delete;
+  VirtualFiles& operator=(const VirtualFiles&) = delete;
+
+  void Add(const std::string& name, const std::string& text) {
+    const int status =
+        name.size() >= mjMAXVFSNAME
+            ? 1
+            : mj_makeEmptyFileVFS(vfs_.get(), name.c_str(), static_cast<int>(text.size()));
+    if (status == 2) {
+      throw InputError(name + ": another model file has its name in MuJoCo's virtual file system");
+    }
+    if (status != 0) {
+      throw InputError(name + ": cannot place the model text in MuJoCo's virtual file system");
+    }
+    std::memcpy(vfs_->filedata[mj_findFileVFS(vfs_.get(), name.c_str())], text.data(), text.size());
+  }
+  const mjVFS* get() const { return vfs_.get(); }
+
+ private:
+  std::unique_ptr<mjVFS> vfs_;
+};
+
 }  // namespace
 
 void InstallMujocoHandlers() {
@@ -57,24 +85,16 @@ std::vector<std::string> TakeMujocoWarnings() {
 }
 
 ModelPtr LoadModelFromString(const std::string& xml, const std::string& name) {
-  // mjVFS holds fixed arrays of about 2 MB: too big for the stack.
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  if (name.size() >= mjMAXVFSNAME ||
-      mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(xml.size())) != 0) {
-    throw InputError(name + ": cannot place the model text in MuJoCo's virtual file system");
+  return LoadModelFromMemory({{name, xml}}, name);
+}
+
+ModelPtr LoadModelFromMemory(const MjcfFiles& files, const std::string& main) {
+  if (!files.count(main)) {
+    throw std::invalid_argument("LoadModelFromMemory: '" + main + "' is not among the files");
   }
-  const int index = mj_findFileVFS(vfs.get(), name.c_str());
-  std::memcpy(vfs->filedata[index], xml.data(), xml.size());
-  ModelPtr model;
-  try {
-    model = Compile(name.c_str(), vfs.get(), name);
-  } catch (...) {
-    mj_deleteVFS(vfs.get());
-    throw;
-  }
-  mj_deleteVFS(vfs.get());
-  return model;
+  VirtualFiles vfs;
+  for (const auto& [name, text] : files) vfs.Add(name, text);
+  return Compile(main.c_str(), vfs.get(), main);
 }
 
 ModelPtr LoadModelFromFile(const std::string& path) { return Compile(path.c_str(), nullptr, path); }

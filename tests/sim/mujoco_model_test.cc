@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "mujoco_fixture.h"
+#include "support/test_support.h"
 
 namespace humsynth::sim {
 namespace {
@@ -47,6 +48,47 @@ TEST_F(MujocoModel, LoadsFromAFile) {
   ModelPtr model = LoadModelFromFile(path.string());
   EXPECT_EQ(model->nbody, 2);
   std::filesystem::remove(path);
+}
+
+TEST_F(MujocoModel, CompilesAModelWithItsIncludeFromMemoryNotFromDisk) {
+  // Beside the main file's name lies another avatar.xml on disk; MuJoCo would resolve the include
+  // there were it not in the virtual file system. The text in memory must be the one compiled.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "humsynth_mujoco_model_test_vfs";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "avatar.xml")
+      << "<mujoco><worldbody><body name=\"on_disk\"><geom size=\"0.1\"/></body></worldbody>"
+         "</mujoco>";
+  const std::string scene =
+      "<mujoco><include file=\"avatar.xml\"/><worldbody>"
+      "<geom name=\"floor\" type=\"plane\" size=\"1 1 0.1\"/></worldbody></mujoco>";
+  const std::string main = (dir / "scene.xml").string();
+  ModelPtr model =
+      LoadModelFromMemory({{main, scene}, {(dir / "avatar.xml").string(), kPendulum}}, main);
+  std::filesystem::remove_all(dir);
+  ASSERT_NE(model, nullptr);
+  EXPECT_GE(mj_name2id(model.get(), mjOBJ_JOINT, "swing"), 0);
+  EXPECT_GE(mj_name2id(model.get(), mjOBJ_GEOM, "floor"), 0);
+  EXPECT_LT(mj_name2id(model.get(), mjOBJ_BODY, "on_disk"), 0);
+}
+
+TEST_F(MujocoModel, FilesInMemoryNeedDistinctBaseNamesAndTheMainOneAmongThem) {
+  // MuJoCo's virtual file system keys a file by its base name in lower case.
+  EXPECT_TRUE(humsynth::testing::ThrowsInputErrorWith(
+      [] {
+        LoadModelFromMemory({{"/a/avatar.xml", kPendulum}, {"/b/Avatar.xml", kPendulum}},
+                            "/a/avatar.xml");
+      },
+      {"/b/Avatar.xml", "another model file"}));
+  EXPECT_THROW(LoadModelFromMemory({{"a.xml", kPendulum}}, "b.xml"), std::invalid_argument);
+  try {
+    LoadModelFromMemory({{"scene.xml", "<mujoco><include file=\"avatar.xml\"/></mujoco>"},
+                         {"avatar.xml", "<mujoco><worldbody><body pos=\"0 0\">"}},
+                        "scene.xml");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("scene.xml: MuJoCo could not load the model"));
+  }
 }
 
 TEST_F(MujocoModel, BadXmlIsInputErrorWithMujocosMessage) {

@@ -6,6 +6,7 @@
 #include <humsynth/synth/math/dual_quaternion.h>
 #include <mujoco/mujoco.h>
 
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -40,6 +41,17 @@ std::vector<std::string> TakeMujocoWarnings();
 /// includes are not resolved. Throws InputError carrying MuJoCo's message (with its line number).
 /// Compiler warnings are added to the thread's warning log.
 ModelPtr LoadModelFromString(const std::string& xml, const std::string& name = "model.xml");
+
+/// MJCF texts by file name, for LoadModelFromMemory. MuJoCo's virtual file system knows a file by
+/// its base name in lower case, so a folder before the name only names the file in messages:
+/// `<include file="avatar.xml"/>` finds the entry "/some/run/avatar.xml".
+using MjcfFiles = std::map<std::string, std::string>;
+
+/// Compiles `main`, one of `files`, with its includes taken from `files` through MuJoCo's virtual
+/// file system: a model and the files it includes compiled without a file on disk. Messages name
+/// `main`. Throws InputError as LoadModelFromString does, and when two of `files` share a base
+/// name; std::invalid_argument when `main` is not one of `files`.
+ModelPtr LoadModelFromMemory(const MjcfFiles& files, const std::string& main);
 
 /// Compiles an MJCF file from disk (includes resolved relative to it); errors as above.
 ModelPtr LoadModelFromFile(const std::string& path);
