@@ -150,170 +150,244 @@ ReplayRun RunKinematic(const ReplayBinding& b, const ReplayOptions& options) {
   return run;
 }
 
+// Per hinge: the servo gain and the velocity gain the joint feels (actuator kv + damping), for
+// the feed-forward offsets of ReplayOptions::feed_forward.
+struct ServoGains {
+  std::vector<double> kp, kv;
+};
+
+ServoGains GainsOf(const ReplayBinding& b, const mjModel& m) {
+  const std::size_t hinges = b.hinge_dof.size();
+  ServoGains gains{std::vector<double>(hinges), std::vector<double>(hinges)};
+  for (std::size_t h = 0; h < hinges; ++h) {
+    const int a = b.hinge_actuator[h];
+    gains.kp[h] = m.actuator_gainprm[a * mjNGAIN];
+    gains.kv[h] = -m.actuator_biasprm[a * mjNBIAS + 2] + m.dof_damping[b.hinge_dof[h]];
+  }
+  return gains;
+}
+
+// The simulation of a dynamic replay, step by step: the root set from the reference, the servos
+// driven towards it, and the compared sites read at the steps either side of each frame time.
+class DynamicLoop {
+ public:
+  DynamicLoop(const ReplayBinding& b, const ReplayOptions& options, const mjModel& m, mjData& d,
+              const ReferenceMotion& ref)
+      : b_(b),
+        options_(options),
+        m_(&m),
+        d_(&d),
+        ref_(ref),
+        gains_(GainsOf(b, m)),
+        velocity_(options.feed_forward != FeedForward::kNone),
+        inverse_(options.feed_forward == FeedForward::kInverseDynamics),
+        euler_(m.opt.integrator == mjINT_EULER),
+        qpos_ref_(m.nq),
+        qvel_ref_(m.nv),
+        force_ref_(m.nv),
+        offsets_(b.hinge_dof.size()),
+        actuator_(b.hinge_dof.size()),
+        t0_(ref.time(0)),
+        t_end_(ref.time(ref.FrameCount() - 1)),
+        dt_(m.opt.timestep),
+        step_count_(static_cast<long>(std::ceil((t_end_ - t0_) / dt_ - 1e-9))),
+        t_before_(t0_) {}
+
+  // Steps from the first frame's time to the last, measuring every frame into `run`; stops at a
+  // divergence, which it records in run.divergence.
+  void Run(ReplayRun& run) {
+    Start();
+    for (long step = 0; step <= step_count_; ++step) {
+      // Times from the step count, so rounding does not accumulate over a long capture.
+      const double t = std::min(t0_ + step * dt_, t_end_);
+      ref_.Sample(t, cursor_, qpos_ref_.data(), qvel_ref_.data(), force_ref_.data());
+      // The root follows the reference (fixed: a constant pose at rest).
+      std::copy_n(&qpos_ref_[b_.root_qpos], 7, d_->qpos + b_.root_qpos);
+      std::copy_n(&qvel_ref_[b_.root_dof], 6, d_->qvel + b_.root_dof);
+      if (!DriveServos(t, run.divergence)) break;
+      // Sites are read only at the steps either side of a frame time. Euler's mj_step leaves the
+      // kinematics of the state at t in d (its forward pass precedes the integration), so they
+      // come free with the step; other integrators, and the last time, which has no step, need
+      // their own.
+      const bool wanted = frame_ < ref_.FrameCount() && ref_.time(frame_) <= t + dt_ + 1e-12;
+      const bool after_step = euler_ && step < step_count_;
+      if (wanted && !after_step) {
+        mj_kinematics(m_, d_);
+        internal::ReadSitePoses(b_, *d_, now_);
+      }
+      if (step < step_count_ && !Step(t, run)) break;
+      if (wanted && after_step) internal::ReadSitePoses(b_, *d_, now_);
+      if (wanted && before_.empty()) before_ = now_;
+      MeasureFramesUpTo(t, run);
+      if (step == step_count_) break;
+      if (wanted) {
+        std::swap(before_, now_);
+        t_before_ = t;
+      }
+      AddActuatorTorques();
+      if (options_.progress && step % 4096 == 0) {
+        options_.progress(static_cast<double>(step) / static_cast<double>(step_count_));
+      }
+    }
+    Finish(run);
+  }
+
+ private:
+  void Start() {
+    ref_.Sample(t0_, cursor_, qpos_ref_.data(), qvel_ref_.data(), force_ref_.data());
+    std::copy(qpos_ref_.begin(), qpos_ref_.end(), d_->qpos);
+    std::copy(qvel_ref_.begin(), qvel_ref_.end(), d_->qvel);
+    d_->time = t0_;
+  }
+
+  // The servos' targets at `t`, the reference angle plus the feed-forward offset, and the root
+  // wrench; both feed-forwards are dropped at a step where an offset would exceed
+  // max_feed_forward_rad. False, with the divergence recorded, when a control is not finite.
+  bool DriveServos(double t, DivergenceReport& divergence) {
+    const std::size_t hinges = b_.hinge_dof.size();
+    bool jump = false;
+    for (std::size_t h = 0; h < hinges; ++h) {
+      const int dof = b_.hinge_dof[h];
+      double offset = 0.0;
+      if (velocity_) offset += gains_.kv[h] * qvel_ref_[dof];
+      if (inverse_) offset += force_ref_[dof];
+      offsets_[h] = offset / gains_.kp[h];
+      if (std::abs(offsets_[h]) > options_.max_feed_forward_rad) {
+        jump = true;
+        offsets_[h] = 0.0;
+      }
+    }
+    if (jump) jumps_.Add(t);
+    for (std::size_t h = 0; h < hinges; ++h) {
+      const double ctrl = qpos_ref_[b_.hinge_qpos[h]] + offsets_[h];
+      if (!std::isfinite(ctrl)) {
+        // MuJoCo would zero every control without a word and step on: what followed would not
+        // be this motion.
+        divergence.diverged = true;
+        divergence.time_s = t;
+        divergence.reason = "actuator " + b_.trajectory.hinges[h] + " got a non-finite control";
+        return false;
+      }
+      d_->ctrl[b_.hinge_actuator[h]] = ctrl;
+    }
+    const int root_v = b_.root_dof;
+    if (inverse_ && !jump) {
+      // The root wrench the captured motion needs, so the hinges feel the root's acceleration.
+      for (int i = 0; i < 6; ++i) d_->qfrc_applied[root_v + i] = force_ref_[root_v + i];
+    } else if (inverse_) {
+      std::fill_n(d_->qfrc_applied + root_v, 6, 0.0);
+    }
+    return true;
+  }
+
+  // One mj_step from `t`. False, with the divergence recorded, when MuJoCo reset the state.
+  bool Step(double t, ReplayRun& run) {
+    if (options_.before_step) options_.before_step(*m_, *d_);
+    mj_step(m_, d_);
+    ++run.steps;
+    std::string bad;
+    for (int w : {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC}) {
+      if (d_->warning[w].number > 0) bad += (bad.empty() ? "" : ", ") + std::string(WarningName(w));
+    }
+    if (bad.empty()) return true;
+    // MuJoCo has reset the state: what follows would not be this motion.
+    run.divergence.diverged = true;
+    run.divergence.time_s = t;
+    run.divergence.reason = bad + ": MuJoCo reset the simulation";
+    return false;
+  }
+
+  // Frames in (t_before, t], between the sites of the two steps around them.
+  void MeasureFramesUpTo(double t, ReplayRun& run) {
+    while (frame_ < ref_.FrameCount() && ref_.time(frame_) <= t + 1e-12) {
+      const double span = t - t_before_;
+      const double alpha =
+          span > 0 ? std::clamp((ref_.time(frame_) - t_before_) / span, 0.0, 1.0) : 1.0;
+      internal::InterpolatePoses(before_, now_, alpha, between_);
+      run.time_s.push_back(ref_.time(frame_));
+      internal::MeasureFrame(b_, between_, frame_, options_.root, run);
+      ++frame_;
+    }
+  }
+
+  // The servo's torque on the joint: its P term and feed-forward through the actuator, its D
+  // term through the joint damping the avatar uses for it (qfrc_passive, from this step).
+  void AddActuatorTorques() {
+    for (std::size_t h = 0; h < b_.hinge_dof.size(); ++h) {
+      actuator_.Add(h,
+                    d_->actuator_force[b_.hinge_actuator[h]] + d_->qfrc_passive[b_.hinge_dof[h]]);
+    }
+    actuator_.Count();
+  }
+
+  // MuJoCo's warning counters, the rows of the frames a divergence left out, and the notes.
+  void Finish(ReplayRun& run) {
+    for (int w = 0; w < mjNWARNING; ++w) {
+      if (d_->warning[w].number > 0)
+        run.divergence.warning_counts[WarningName(w)] = d_->warning[w].number;
+    }
+    if (run.divergence.diverged) {
+      run.notes.push_back(
+          "the simulation diverged at t = " + std::to_string(run.divergence.time_s) +
+          " s; frames after it are not compared");
+      // Frames never reached count as not compared, so every run has a row per frame.
+      const double nan = std::nan("");
+      for (; frame_ < ref_.FrameCount(); ++frame_) {
+        run.time_s.push_back(ref_.time(frame_));
+        run.errors.insert(run.errors.end(), b_.targets.size(), {nan, nan, nan});
+      }
+    }
+    if (!jumps_.empty()) {
+      run.notes.push_back(
+          "the feed-forward would have moved a servo's target more than " +
+          Fixed(options_.max_feed_forward_rad, 2) + " rad from the trajectory (a " +
+          "jump or noise in it, not a body's motion) in " + std::to_string(jumps_.steps()) +
+          " steps; there the hinge ran on its servo alone and the root without its wrench: t = " +
+          jumps_.Describe() + " s");
+    }
+    run.actuator_torque = actuator_.Summary();
+  }
+
+  const ReplayBinding& b_;
+  const ReplayOptions& options_;
+  const mjModel* m_;
+  mjData* d_;
+  const ReferenceMotion& ref_;
+  const ServoGains gains_;
+  const bool velocity_, inverse_, euler_;
+  std::vector<mjtNum> qpos_ref_, qvel_ref_, force_ref_;
+  std::vector<double> offsets_;
+  internal::TorqueAccumulator actuator_;
+  TimeSpans jumps_;
+  // The compared sites at the last two step times, and at a frame time between them.
+  internal::SitePoses before_, now_, between_;
+  const double t0_, t_end_, dt_;
+  const long step_count_;
+  int cursor_ = 0;
+  int frame_ = 0;
+  double t_before_;
+};
+
 ReplayRun RunDynamic(const ReplayBinding& b, const ReplayOptions& options) {
   ReplayRun run = StartRun(b, ReplayMode::kDynamic, options);
   run.feed_forward = options.feed_forward;
   ModelPtr model = ModelFor(*b.model, options);
-  const mjModel* m = model.get();
-  run.timestep_s = m->opt.timestep;
+  run.timestep_s = model->opt.timestep;
   // One mjData for the reference and the simulation: an avatar's arena is megabytes, and
   // between two steps only qpos, qvel, ctrl, qfrc_applied and time carry over (mj_step recomputes
   // everything else from them first).
-  DataPtr data = MakeData(*m);
+  DataPtr data = MakeData(*model);
   const std::shared_ptr<const ReferenceMotion> reference =
-      Reference(b, *m, options, *data, run.notes);
-  const ReferenceMotion& ref = *reference;
-  mj_resetData(m, data.get());
-  run.inverse_torque = InverseTorques(b, ref);
+      Reference(b, *model, options, *data, run.notes);
+  mj_resetData(model.get(), data.get());
+  run.inverse_torque = InverseTorques(b, *reference);
   if (!b.missing_actuators.empty()) {
     std::string names;
     for (const std::string& h : b.missing_actuators) names += (names.empty() ? "" : ", ") + h;
     throw InputError(b.files.model + ": no actuator for hinges " + names +
                      " (dynamic replay drives every hinge)");
   }
-
-  // Per hinge: the servo gain and the velocity gain the joint feels (actuator kv + damping), for
-  // the feed-forward offsets of ReplayOptions::feed_forward.
-  const std::size_t hinges = b.hinge_dof.size();
-  std::vector<double> kp(hinges), kv(hinges);
-  for (std::size_t h = 0; h < hinges; ++h) {
-    const int a = b.hinge_actuator[h];
-    kp[h] = m->actuator_gainprm[a * mjNGAIN];
-    kv[h] = -m->actuator_biasprm[a * mjNBIAS + 2] + m->dof_damping[b.hinge_dof[h]];
-  }
-  const bool velocity = options.feed_forward != FeedForward::kNone;
-  const bool inverse = options.feed_forward == FeedForward::kInverseDynamics;
-
-  mjData* d = data.get();
-  std::vector<mjtNum> qpos_ref(m->nq), qvel_ref(m->nv), force_ref(m->nv);
-  int cursor = 0;
-  const double t0 = ref.time(0);
-  const double t_end = ref.time(ref.FrameCount() - 1);
-  const double dt = m->opt.timestep;
-  const long step_count = static_cast<long>(std::ceil((t_end - t0) / dt - 1e-9));
-
-  ref.Sample(t0, cursor, qpos_ref.data(), qvel_ref.data(), force_ref.data());
-  std::copy(qpos_ref.begin(), qpos_ref.end(), d->qpos);
-  std::copy(qvel_ref.begin(), qvel_ref.end(), d->qvel);
-  d->time = t0;
-  internal::TorqueAccumulator actuator(hinges);
-  std::vector<double> offsets(hinges);
-  TimeSpans jumps;
-  // The compared sites at the last two step times, and at a frame time between them.
-  internal::SitePoses before, now, between;
-  const bool euler = m->opt.integrator == mjINT_EULER;
-  int frame = 0;
-  double t_before = t0;
-  const int root_q = b.root_qpos, root_v = b.root_dof;
-  for (long step = 0; step <= step_count; ++step) {
-    // Times from the step count, so rounding does not accumulate over a long capture.
-    const double t = std::min(t0 + step * dt, t_end);
-    ref.Sample(t, cursor, qpos_ref.data(), qvel_ref.data(), force_ref.data());
-    // The root follows the reference (fixed: a constant pose at rest).
-    std::copy_n(&qpos_ref[root_q], 7, d->qpos + root_q);
-    std::copy_n(&qvel_ref[root_v], 6, d->qvel + root_v);
-
-    bool jump = false;
-    for (std::size_t h = 0; h < hinges; ++h) {
-      const int dof = b.hinge_dof[h];
-      double offset = 0.0;
-      if (velocity) offset += kv[h] * qvel_ref[dof];
-      if (inverse) offset += force_ref[dof];
-      offsets[h] = offset / kp[h];
-      if (std::abs(offsets[h]) > options.max_feed_forward_rad) {
-        jump = true;
-        offsets[h] = 0.0;
-      }
-    }
-    if (jump) jumps.Add(t);
-    for (std::size_t h = 0; h < hinges; ++h) {
-      const double ctrl = qpos_ref[b.hinge_qpos[h]] + offsets[h];
-      if (!std::isfinite(ctrl)) {
-        // MuJoCo would zero every control without a word; the inputs were checked, so this is ours.
-        throw std::runtime_error("replay: actuator " + b.trajectory.hinges[h] +
-                                 " got a non-finite control at t = " + std::to_string(t) + " s");
-      }
-      d->ctrl[b.hinge_actuator[h]] = ctrl;
-    }
-    if (inverse && !jump) {
-      // The root wrench the captured motion needs, so the hinges feel the root's acceleration.
-      for (int i = 0; i < 6; ++i) d->qfrc_applied[root_v + i] = force_ref[root_v + i];
-    } else if (inverse) {
-      std::fill_n(d->qfrc_applied + root_v, 6, 0.0);
-    }
-    // Sites are read only at the steps either side of a frame time. Euler's mj_step leaves the
-    // kinematics of the state at t in d (its forward pass precedes the integration), so they come
-    // free with the step; other integrators, and the last time, which has no step, need their own.
-    const bool wanted = frame < ref.FrameCount() && ref.time(frame) <= t + dt + 1e-12;
-    const bool after_step = euler && step < step_count;
-    if (wanted && !after_step) {
-      mj_kinematics(m, d);
-      internal::ReadSitePoses(b, *d, now);
-    }
-    if (step < step_count) {
-      if (options.before_step) options.before_step(*m, *d);
-      mj_step(m, d);
-      ++run.steps;
-      if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQVEL].number > 0 ||
-          d->warning[mjWARN_BADQPOS].number > 0) {
-        // MuJoCo has reset the state: what follows would not be this motion.
-        run.divergence.diverged = true;
-        run.divergence.time_s = t;
-        break;
-      }
-    }
-    if (wanted && after_step) internal::ReadSitePoses(b, *d, now);
-    if (wanted && before.empty()) before = now;
-
-    // Frames in (t_before, t], between the sites of the two steps around them.
-    while (frame < ref.FrameCount() && ref.time(frame) <= t + 1e-12) {
-      const double span = t - t_before;
-      const double alpha =
-          span > 0 ? std::clamp((ref.time(frame) - t_before) / span, 0.0, 1.0) : 1.0;
-      internal::InterpolatePoses(before, now, alpha, between);
-      run.time_s.push_back(ref.time(frame));
-      internal::MeasureFrame(b, between, frame, options.root, run);
-      ++frame;
-    }
-    if (step == step_count) break;
-    if (wanted) {
-      std::swap(before, now);
-      t_before = t;
-    }
-
-    // The servo's torque on the joint: its P term and feed-forward through the actuator, its D
-    // term through the joint damping the avatar uses for it (qfrc_passive, from this step).
-    for (std::size_t h = 0; h < hinges; ++h) {
-      actuator.Add(h, d->actuator_force[b.hinge_actuator[h]] + d->qfrc_passive[b.hinge_dof[h]]);
-    }
-    actuator.Count();
-    if (options.progress && step % 4096 == 0) {
-      options.progress(static_cast<double>(step) / static_cast<double>(step_count));
-    }
-  }
-  for (int w = 0; w < mjNWARNING; ++w) {
-    if (d->warning[w].number > 0)
-      run.divergence.warning_counts[WarningName(w)] = d->warning[w].number;
-  }
-  if (run.divergence.diverged) {
-    run.notes.push_back("the simulation diverged at t = " + std::to_string(run.divergence.time_s) +
-                        " s; frames after it are not compared");
-    // Frames never reached count as not compared, so every run has a row per frame.
-    const double nan = std::nan("");
-    for (; frame < ref.FrameCount(); ++frame) {
-      run.time_s.push_back(ref.time(frame));
-      run.errors.insert(run.errors.end(), b.targets.size(), {nan, nan, nan});
-    }
-  }
-  if (!jumps.empty()) {
-    run.notes.push_back(
-        "the feed-forward would have moved a servo's target more than " +
-        Fixed(options.max_feed_forward_rad, 2) + " rad from the trajectory (a " +
-        "jump or noise in it, not a body's motion) in " + std::to_string(jumps.steps()) +
-        " steps; there the hinge ran on its servo alone and the root without its wrench: t = " +
-        jumps.Describe() + " s");
-  }
-  run.actuator_torque = actuator.Summary();
+  DynamicLoop(b, options, *model, *data, *reference).Run(run);
   FinishRun(b, run);
   return run;
 }

@@ -65,6 +65,8 @@ ordered_json RunJson(const ReplayRun& run) {
   divergence["diverged"] = run.divergence.diverged;
   divergence["time"] =
       run.divergence.diverged ? ordered_json(run.divergence.time_s) : ordered_json();
+  divergence["reason"] =
+      run.divergence.diverged ? ordered_json(run.divergence.reason) : ordered_json();
   divergence["warnings"] = run.divergence.warning_counts;
   divergence["messages"] = run.divergence.messages;
   j["divergence"] = divergence;

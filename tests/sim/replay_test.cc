@@ -351,6 +351,53 @@ TEST(ReplayDivergence, IsReportedNotHidden) {
   TakeMujocoWarnings();
 }
 
+TEST(ReplayDivergence, SaysWhenAndWhy) {
+  // The servos of IsReportedNotHidden, too stiff for explicit Euler at 20 ms: MuJoCo resets the
+  // state on a bad qacc or qvel, and the run says which.
+  InstallMujocoHandlers();
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 60);
+  ModelPtr model = Avatar(p.truth);
+  for (int a = 0; a < model->nu; ++a) {
+    model->actuator_gainprm[a * mjNGAIN] *= 1e4;
+    model->actuator_biasprm[a * mjNBIAS + 1] *= 1e4;
+  }
+  ReplayOptions options;
+  options.timestep_s = 0.02;
+  options.feed_forward = FeedForward::kNone;
+  const ReplayRun run =
+      Replayer(*model, p.truth_trajectory, p.true_segments).Run(ReplayMode::kDynamic, options);
+  ASSERT_TRUE(run.divergence.diverged);
+  EXPECT_THAT(run.divergence.reason, ::testing::MatchesRegex("mjWARN_BADQ.*: MuJoCo reset the "
+                                                             "simulation"));
+  const nlohmann::json j = nlohmann::json::parse(TrackingJson({run}));
+  EXPECT_EQ(j["dynamic"]["divergence"]["reason"], run.divergence.reason);
+  EXPECT_EQ(j["dynamic"]["divergence"]["time"], run.divergence.time_s);
+  TakeMujocoWarnings();
+}
+
+TEST(ReplayDivergence, ANonFiniteControlIsADivergenceNotAnException) {
+  // A NaN joint damping makes the velocity feed-forward's offset NaN at the first step. MuJoCo
+  // would zero every control and step on; the replay stops there and names the servo.
+  InstallMujocoHandlers();
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 20);
+  ModelPtr model = Avatar(p.truth);
+  const int elbow = mj_name2id(model.get(), mjOBJ_JOINT, "elbow_l_1");
+  ASSERT_GE(elbow, 0);
+  model->dof_damping[model->jnt_dofadr[elbow]] = std::nan("");
+  ReplayOptions options;
+  options.feed_forward = FeedForward::kVelocity;
+  const ReplayRun run =
+      Replayer(*model, p.truth_trajectory, p.true_segments).Run(ReplayMode::kDynamic, options);
+  ASSERT_TRUE(run.divergence.diverged);
+  EXPECT_EQ(run.divergence.time_s, p.truth_trajectory.time_s.front());
+  EXPECT_EQ(run.divergence.reason, "actuator elbow_l_1 got a non-finite control");
+  EXPECT_EQ(run.steps, 0);
+  EXPECT_EQ(run.time_s.size(), 20u);  // every frame has a row, none compared
+  EXPECT_EQ(run.ends.at("foot_l_end").frames, 0);
+  EXPECT_THAT(run.notes.back(), HasSubstr("diverged"));
+  TakeMujocoWarnings();
+}
+
 TEST_F(Replay, BadOptionsAreInputErrors) {
   ReplayOptions options;
   options.timestep_s = -1;

@@ -1,7 +1,7 @@
 #pragma once
 
 /// Replaying a synthesized motion on its MJCF avatar in MuJoCo, and how closely the simulated body
-/// follows the capture (DESIGN.md: tracking.csv, tracking.json).
+/// follows the capture (docs/file-formats.md: tracking.csv, tracking.json).
 ///
 /// Two modes split the total error: `kinematic` sets the joint angles directly and runs only
 /// mj_kinematics, so its error is what synthesis lost; `dynamic` steps the physics with the
@@ -92,10 +92,17 @@ struct TorqueSummary {
   double rms_nm = 0.0;
 };
 
-/// What MuJoCo said went wrong while stepping: its d->warning counters and messages.
+/// Whether the simulation blew up, when and why, and what MuJoCo said while stepping: its
+/// d->warning counters and messages. A divergence is a result of the replay, not an exception:
+/// the frames before it are measured and reported.
 struct DivergenceReport {
-  bool diverged = false;  ///< a bad qpos/qvel/qacc reset the simulation; stepping stopped there
-  double time_s = 0.0;    ///< when it diverged
+  /// A bad qpos/qvel/qacc reset the simulation, or a servo's control came out non-finite;
+  /// stepping stopped there.
+  bool diverged = false;
+  double time_s = 0.0;  ///< when it diverged
+  /// Why, in plain words: the MuJoCo warnings that reset the state ("mjWARN_BADQACC: MuJoCo
+  /// reset the simulation") or the actuator whose control was not finite; empty unless diverged.
+  std::string reason;
   std::map<std::string, int> warning_counts;  ///< mjtWarning name (e.g. "mjWARN_BADQACC") → count
   std::vector<std::string> messages;          ///< MuJoCo's own warning texts
 };
@@ -135,12 +142,13 @@ struct ReplayRun {
   std::vector<std::string> notes;  ///< plain words: sites left out, root gaps bridged, …
 };
 
-/// The chains of DESIGN.md and what each pools: `head` (head, head_end), `arm_l` (upper_arm_l,
-/// forearm_l, hand_l, hand_l_end), `arm_r`, `leg_l` (thigh_l, shank_l, foot_l, foot_l_end),
-/// `leg_r`. A chain's summary pools every sample of its targets.
+/// The chains of docs/file-formats.md and what each pools: `head` (head, head_end), `arm_l`
+/// (upper_arm_l, forearm_l, hand_l, hand_l_end), `arm_r`, `leg_l` (thigh_l, shank_l, foot_l,
+/// foot_l_end), `leg_r`. A chain's summary pools every sample of its targets.
 const std::map<std::string, std::vector<std::string>>& TrackingChains();
 
-/// The files a replay reads, named in its messages.
+/// The files a replay's model, trajectory and segment frames came from (or are written to), named
+/// in its messages; the replay itself reads no file.
 struct ReplayFileNames {
   std::string model = "avatar.xml";
   std::string trajectory = "trajectory.csv";
@@ -148,6 +156,8 @@ struct ReplayFileNames {
 };
 
 /// A model bound to a trajectory and the captured segment frames, ready to replay in either mode.
+/// Everything is passed in memory: `humsynth run` hands over what synthesis just computed and the
+/// avatar compiled from its MJCF text, `humsynth replay DIR` what it read from DIR's files.
 class Replayer {
  public:
   /// Binds trajectory columns to the model's hinges and actuators by name and the captured
@@ -159,8 +169,9 @@ class Replayer {
   Replayer(const mjModel& model, synth::Trajectory trajectory, synth::SegmentFrames segments,
            ReplayFileNames files = {});
 
-  /// Replays every frame of the trajectory. Throws InputError for invalid options or (driven)
-  /// a root unknown in every frame; MujocoError if MuJoCo fails.
+  /// Replays every frame of the trajectory; a divergence is reported in the run's `divergence`.
+  /// Throws InputError for invalid options or (driven) a root unknown in every frame; MujocoError
+  /// if MuJoCo fails.
   ReplayRun Run(ReplayMode mode, const ReplayOptions& options) const;
 
   ~Replayer();
@@ -185,7 +196,7 @@ std::string TrackingCsv(const std::vector<ReplayRun>& runs);
 /// tracking.json (`humsynth.tracking/1`): one object per run keyed by its mode, each with `root`,
 /// `gravity`, `timestep`, `segments`, `ends`, `chains` (name → pos_rms_m, pos_p95_m, pos_max_m,
 /// rot_rms_rad, rot_max_rad, dq_rms, frames), `torques` (`inverse` and, dynamic, `actuator`:
-/// hinge → peak_nm, rms_nm), `divergence` and `notes`.
+/// hinge → peak_nm, rms_nm), `divergence` (diverged, time, reason, warnings, messages) and `notes`.
 std::string TrackingJson(const std::vector<ReplayRun>& runs);
 /// Both files into `dir`, each written atomically.
 void WriteTrackingFiles(const std::string& dir, const std::vector<ReplayRun>& runs);
