@@ -9,7 +9,9 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace humsynth::app {
 namespace {
@@ -35,26 +37,15 @@ void PrintRun(const sim::ReplayRun& run, double seconds, std::ostream& out) {
   for (const auto& [name, summary] : run.ends) row(name, summary);
 }
 
-void LogRun(const sim::ReplayRun& run, std::ostream& log) {
-  const std::string mode = sim::ReplayModeName(run.mode);
-  for (const std::string& note : run.notes) log << "replay " << mode << ": " << note << "\n";
-  for (const auto& [warning, count] : run.divergence.warning_counts) {
-    log << "replay " << mode << ": MuJoCo warning " << warning << " raised " << count << " times\n";
-  }
-  for (const std::string& message : run.divergence.messages) {
-    log << "replay " << mode << ": MuJoCo: " << message << "\n";
-  }
-  if (run.divergence.diverged) {
-    log << "replay " << mode << ": DIVERGED at t = " << run.divergence.time_s
-        << " s; the report covers the frames before it\n";
-  }
-}
-
-}  // namespace
-
-std::vector<sim::ReplayRun> ReplayDir(const ReplayCommandOptions& options, std::ostream& out,
-                                      std::ostream& log) {
+// What the replay is asked to do, from the command's words.
+struct ReplayPlan {
   sim::ReplayOptions replay;
+  std::vector<sim::ReplayMode> modes;
+};
+
+ReplayPlan Plan(const ReplayCommandOptions& options) {
+  ReplayPlan plan;
+  sim::ReplayOptions& replay = plan.replay;
   replay.root = sim::ParseRootMode(options.root, "--root");
   if (options.gravity != "on" && options.gravity != "off") {
     throw InputError("--gravity: '" + options.gravity + "' is not on or off");
@@ -64,13 +55,70 @@ std::vector<sim::ReplayRun> ReplayDir(const ReplayCommandOptions& options, std::
   replay.feed_forward = sim::ParseFeedForward(options.feed_forward, "--feed-forward");
   replay.max_feed_forward_rad = options.max_feed_forward_rad;
   replay.Validate();
-  std::vector<sim::ReplayMode> modes;
   if (options.mode == "both") {
-    modes = {sim::ReplayMode::kKinematic, sim::ReplayMode::kDynamic};
+    plan.modes = {sim::ReplayMode::kKinematic, sim::ReplayMode::kDynamic};
   } else {
-    modes = {sim::ParseReplayMode(options.mode, "--mode")};
+    plan.modes = {sim::ParseReplayMode(options.mode, "--mode")};
   }
+  return plan;
+}
 
+}  // namespace
+
+std::vector<std::string> ReplayMessages(const sim::ReplayRun& run) {
+  const std::string replay = "replay " + sim::ReplayModeName(run.mode) + ": ";
+  std::vector<std::string> lines;
+  for (const std::string& note : run.notes) lines.push_back(replay + note);
+  for (const auto& [warning, count] : run.divergence.warning_counts) {
+    lines.push_back(replay + "MuJoCo warning " + warning + " raised " + std::to_string(count) +
+                    " times");
+  }
+  for (const std::string& message : run.divergence.messages) {
+    lines.push_back(replay + "MuJoCo: " + message);
+  }
+  if (run.divergence.diverged) {
+    std::ostringstream time;  // a stream's six significant digits, as run.log prints times
+    time << run.divergence.time_s;
+    lines.push_back(replay + "DIVERGED at t = " + time.str() +
+                    " s; the report covers the frames before it");
+  }
+  return lines;
+}
+
+std::vector<sim::ReplayRun> ReplayInMemory(const ReplayCommandOptions& options,
+                                           const mjModel& model, synth::Trajectory trajectory,
+                                           synth::SegmentFrames segments,
+                                           const sim::ReplayFileNames& files, std::ostream& out,
+                                           std::ostream& log) {
+  ReplayPlan plan = Plan(options);
+  const sim::Replayer replayer(model, std::move(trajectory), std::move(segments), files);
+  std::vector<sim::ReplayRun> runs;
+  for (sim::ReplayMode mode : plan.modes) {
+    std::ostream& progress = options.progress_out ? *options.progress_out : log;
+    if (options.progress) {
+      const std::string name = sim::ReplayModeName(mode);
+      plan.replay.progress = [&progress, name](double fraction) {
+        char line[64];
+        std::snprintf(line, sizeof line, "\rreplay %s: %3.0f%%", name.c_str(), 100 * fraction);
+        progress << line << std::flush;
+      };
+    }
+    const auto start = std::chrono::steady_clock::now();
+    runs.push_back(replayer.Run(mode, plan.replay));
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (options.progress) progress << "\r                         \r" << std::flush;
+    for (const std::string& line : ReplayMessages(runs.back())) log << line << "\n";
+    PrintRun(runs.back(), seconds, out);
+  }
+  sim::WriteTrackingFiles(options.dir, runs);
+  out << "wrote " << options.dir << "/{tracking.csv,tracking.json}\n";
+  return runs;
+}
+
+std::vector<sim::ReplayRun> ReplayDir(const ReplayCommandOptions& options, std::ostream& out,
+                                      std::ostream& log) {
+  Plan(options);  // bad options are said before any file is read
   const std::filesystem::path dir(options.dir);
   sim::ReplayFileNames files;
   files.model = (dir / "avatar.xml").string();
@@ -78,31 +126,9 @@ std::vector<sim::ReplayRun> ReplayDir(const ReplayCommandOptions& options, std::
   files.segments = (dir / "segments.csv").string();
   const sim::ModelPtr model = sim::LoadModelFromFile(files.model);
   for (const std::string& warning : sim::TakeMujocoWarnings()) log << "MuJoCo: " << warning << "\n";
-  const sim::Replayer replayer(*model, synth::ReadTrajectory(files.trajectory),
-                               synth::ReadSegmentFramesCsv(files.segments), files);
-
-  std::vector<sim::ReplayRun> runs;
-  for (sim::ReplayMode mode : modes) {
-    std::ostream& progress = options.progress_out ? *options.progress_out : log;
-    if (options.progress) {
-      const std::string name = sim::ReplayModeName(mode);
-      replay.progress = [&progress, name](double fraction) {
-        char line[64];
-        std::snprintf(line, sizeof line, "\rreplay %s: %3.0f%%", name.c_str(), 100 * fraction);
-        progress << line << std::flush;
-      };
-    }
-    const auto start = std::chrono::steady_clock::now();
-    runs.push_back(replayer.Run(mode, replay));
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (options.progress) progress << "\r                         \r" << std::flush;
-    LogRun(runs.back(), log);
-    PrintRun(runs.back(), seconds, out);
-  }
-  sim::WriteTrackingFiles(options.dir, runs);
-  out << "wrote " << options.dir << "/{tracking.csv,tracking.json}\n";
-  return runs;
+  synth::SegmentFrames segments = synth::ReadSegmentFramesCsv(files.segments);
+  return ReplayInMemory(options, *model, synth::ReadTrajectory(files.trajectory),
+                        std::move(segments), files, out, log);
 }
 
 void ThrowIfDiverged(const std::vector<sim::ReplayRun>& runs) {

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <humsynth/sim/replay.h>
+#include <humsynth/synth/model/segment_frames.h>
+#include <humsynth/synth/model/trajectory.h>
 
 #include <ostream>
 #include <string>
@@ -9,7 +11,9 @@
 namespace humsynth::app {
 
 struct ReplayCommandOptions {
-  std::string dir;                       ///< holds avatar.xml, trajectory.csv, segments.csv
+  /// ReplayDir reads avatar.xml, trajectory.csv and segments.csv from it; every replay writes
+  /// tracking.csv and tracking.json into it.
+  std::string dir;
   std::string root = "driven";           ///< fixed or driven
   std::string mode = "both";             ///< kinematic, dynamic or both
   std::string gravity = "on";            ///< on or off
@@ -22,11 +26,27 @@ struct ReplayCommandOptions {
   std::ostream* progress_out = nullptr;
 };
 
-/// The work of `humsynth replay DIR` without its verdict: replays, writes DIR/tracking.csv and
-/// DIR/tracking.json, prints and logs as RunReplay does, and returns the runs (a diverged run
-/// included, so a caller can still report on it). Throws InputError for bad options or files.
+/// The replay of `humsynth replay` and `humsynth run` on what is in memory: binds `trajectory`
+/// and the captured `segments` to `model` (sim::Replayer), replays in the modes of `options`,
+/// writes options.dir/tracking.csv and tracking.json, prints a table per run to `out` and each
+/// run's ReplayMessages to `log`, and returns the runs (a diverged run included, its divergence
+/// said in it, so a caller can still report on it). `files` name the inputs in messages. Throws
+/// InputError for bad options or inputs that do not fit the model.
+std::vector<sim::ReplayRun> ReplayInMemory(const ReplayCommandOptions& options,
+                                           const mjModel& model, synth::Trajectory trajectory,
+                                           synth::SegmentFrames segments,
+                                           const sim::ReplayFileNames& files, std::ostream& out,
+                                           std::ostream& log);
+
+/// The work of `humsynth replay DIR` without its verdict: reads DIR's avatar.xml (MuJoCo's
+/// warnings about it go to `log` as "MuJoCo: …"), trajectory.csv and segments.csv, and replays
+/// them with ReplayInMemory. Throws InputError for bad options or files.
 std::vector<sim::ReplayRun> ReplayDir(const ReplayCommandOptions& options, std::ostream& out,
                                       std::ostream& log);
+
+/// What a run says for a reader of run.log and report.html, each line "replay <mode>: …": its
+/// notes, MuJoCo's warning counts and messages, and its divergence.
+std::vector<std::string> ReplayMessages(const sim::ReplayRun& run);
 
 /// Throws std::runtime_error naming the first run that diverged, if any.
 void ThrowIfDiverged(const std::vector<sim::ReplayRun>& runs);
