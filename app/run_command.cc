@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cstdint>
 #include <exception>
+#include <optional>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "staging_folder.h"
@@ -31,51 +33,95 @@ class Progress {
   std::ostream& err_;
 };
 
-// The messages of the stages a reader of report.html should see: what was left out, bridged or
-// could not be determined, and anything MuJoCo said.
-std::vector<std::string> NotesOf(const std::string& log) {
-  std::vector<std::string> notes;
-  std::istringstream lines(log);
-  std::string line;
-  for (const char* prefix :
-       {"note: ", "segments: ", "synthesis: ", "observability: ", "replay ", "MuJoCo: "}) {
-    lines.clear();
-    lines.seekg(0);
-    while (std::getline(lines, line)) {
-      if (line.rfind(prefix, 0) == 0) notes.push_back(line);
-    }
-  }
-  return notes;
+// The avatar compiled from the MJCF text synthesis just produced, in memory, and what MuJoCo
+// said compiling it.
+struct Avatar {
+  sim::ModelPtr model;
+  sim::ReplayFileNames files;  // the run folder's files, named in the replay's messages
+  std::vector<std::string> warnings;
+};
+
+Avatar CompileAvatar(const fs::path& folder, const SynthRun& synthesized, std::ostream& log) {
+  Avatar avatar;
+  avatar.files.model = (folder / "avatar.xml").string();
+  avatar.files.trajectory = (folder / "trajectory.csv").string();
+  avatar.files.segments = (folder / "segments.csv").string();
+  avatar.model =
+      sim::LoadModelFromMemory({{avatar.files.model, synthesized.avatar_mjcf}}, avatar.files.model);
+  avatar.warnings = sim::TakeMujocoWarnings();
+  for (const std::string& warning : avatar.warnings) log << "MuJoCo: " << warning << "\n";
+  return avatar;
 }
 
+// The report's pictures, or why it has none.
+struct Pictures {
+  std::vector<ReportPicture> pictures;
+  std::optional<std::string> missing;  // why there are none, when drawing did not go as it should
+};
+
 // The report's pictures: the avatar in its scene at a few moments and a strip of frames, the
-// captured segment frames drawn over it. Pictures are a view, not a result: a machine without GL
-// or a drawing that fails gets a note in the report, and the run goes on.
-std::vector<ReportPicture> Pictures(const fs::path& folder, const SynthRun& synthesized,
-                                    std::ostream& log) {
+// captured segment frames drawn over it. The scene is compiled from the run's MJCF texts, its
+// include of avatar.xml resolved among them. Pictures are a view, not a result: a machine without
+// GL or a drawing that fails gets a note in the report, and the run goes on.
+Pictures Draw(const fs::path& folder, const SynthRun& synthesized, std::ostream& log) {
   sim::ReplayFileNames files;
   files.model = (folder / "scene.xml").string();
   files.trajectory = (folder / "trajectory.csv").string();
   files.segments = (folder / "segments.csv").string();
-  std::vector<ReportPicture> pictures;
+  Pictures drawing;
   try {
-    const sim::ModelPtr model = sim::LoadModelFromFile(files.model);
+    const sim::ModelPtr model =
+        sim::LoadModelFromMemory({{files.model, synthesized.scene_mjcf},
+                                  {(folder / "avatar.xml").string(), synthesized.avatar_mjcf}},
+                                 files.model);
     const sim::MotionPictures drawn = sim::RenderMotionPictures(
         *model, synthesized.result.trajectory, synthesized.frames, sim::PictureOptions{}, files);
     for (const std::string& note : drawn.notes) log << "render: " << note << "\n";
     if (!drawn.rendered) {
-      log << "note: no pictures in the report: " << drawn.message << "\n";
-      return {};
-    }
-    for (const sim::Picture& picture : drawn.pictures) {
-      const std::vector<std::uint8_t> png = sim::EncodePng(picture.image);
-      pictures.push_back({picture.caption, picture.caption, std::string(png.begin(), png.end())});
+      drawing.missing = drawn.message;
+    } else {
+      for (const sim::Picture& picture : drawn.pictures) {
+        const std::vector<std::uint8_t> png = sim::EncodePng(picture.image);
+        drawing.pictures.push_back(
+            {picture.caption, picture.caption, std::string(png.begin(), png.end())});
+      }
     }
   } catch (const std::exception& e) {
-    log << "note: no pictures in the report: " << e.what() << "\n";
-    return {};
+    drawing.missing = e.what();
   }
-  return pictures;
+  if (drawing.missing) {
+    drawing.pictures.clear();
+    log << "note: no pictures in the report: " << *drawing.missing << "\n";
+  }
+  return drawing;
+}
+
+// The report's notes, from the stages' results: what was left out, bridged or could not be
+// determined, and anything MuJoCo said. Grouped by kind in the order of the pipeline's stages, in
+// the words run.log uses for them: the capture's and the pictures' notes, the segment fit's, the
+// synthesis', each joint's observability, the replays' and MuJoCo's about the avatar.
+std::vector<std::string> ReportNotes(const SynthRun& synthesized, const Avatar& avatar,
+                                     const std::vector<sim::ReplayRun>& runs,
+                                     const Pictures& pictures) {
+  std::vector<std::string> notes;
+  for (const std::string& note : synthesized.facts.notes) notes.push_back("note: " + note);
+  if (pictures.missing) notes.push_back("note: no pictures in the report: " + *pictures.missing);
+  for (const std::string& message : synthesized.frames.messages) {
+    notes.push_back("segments: " + message);
+  }
+  for (const std::string& message : synthesized.result.messages) {
+    notes.push_back("synthesis: " + message);
+  }
+  for (const synth::SkeletonJoint& joint : synthesized.result.skeleton.joints) {
+    for (const std::string& statement : joint.observability) {
+      notes.push_back("observability: " + joint.name + ": " + statement);
+    }
+  }
+  for (const sim::ReplayRun& run : runs) {
+    for (std::string& line : ReplayMessages(run)) notes.push_back(std::move(line));
+  }
+  for (const std::string& warning : avatar.warnings) notes.push_back("MuJoCo: " + warning);
+  return notes;
 }
 
 }  // namespace
@@ -92,15 +138,20 @@ RunSummary RunIntoFolder(const RunOptions& options, const fs::path& folder, std:
     progress.Stage(1, "reading " + name + ", fitting segment frames, synthesizing the skeleton");
     const SynthRun synthesized = RunSynth(synth, log, log);
 
+    // From here on everything the stages need is in memory: the files synthesis wrote are the
+    // run's outputs, never read back.
     ReplayCommandOptions replay = options.replay;
     replay.dir = folder.string();
     replay.progress = options.progress;
     replay.progress_out = &err;
     progress.Stage(2, "replaying on the avatar in MuJoCo (" + replay.mode + ")");
-    const std::vector<sim::ReplayRun> runs = ReplayDir(replay, log, log);
+    const Avatar avatar = CompileAvatar(folder, synthesized, log);
+    const std::vector<sim::ReplayRun> runs =
+        ReplayInMemory(replay, *avatar.model, synthesized.result.trajectory, synthesized.frames,
+                       avatar.files, log, log);
 
     progress.Stage(3, "drawing the avatar at a few moments (offscreen)");
-    std::vector<ReportPicture> pictures = Pictures(folder, synthesized, log);
+    Pictures pictures = Draw(folder, synthesized, log);
 
     progress.Stage(4, "writing report.html");
     const double seconds =
@@ -112,8 +163,8 @@ RunSummary RunIntoFolder(const RunOptions& options, const fs::path& folder, std:
     report.trajectory = &synthesized.result.trajectory;
     report.runs = &runs;
     report.summary = &summary;
-    report.notes = NotesOf(log.str());
-    report.pictures = std::move(pictures);
+    report.notes = ReportNotes(synthesized, avatar, runs, pictures);
+    report.pictures = std::move(pictures.pictures);
     synth::WriteFileAtomically((folder / "report.html").string(), RunReportHtml(report));
     synth::WriteFileAtomically((folder / "run.json").string(), RunSummaryJson(summary));
     log << RunSummaryTable(summary);

@@ -26,8 +26,11 @@ struct RunOptions {
 
 /// Runs every stage writing into `folder` (which must exist): synth's files, tracking.csv and
 /// .json, run.log (every message of the stages), run.json (the summary) and report.html with
-/// `pictures`. Returns the summary; a diverged replay is status "diverged", not an exception.
-/// Throws InputError for bad input (after writing the stages' messages to `err`).
+/// pictures. Each stage hands its results to the next in memory (the avatar is compiled from its
+/// MJCF text, the replays and pictures get the trajectory and segment frames as values), so no
+/// file of the folder is read back; the report's notes are the stages' messages. Returns the
+/// summary; a diverged replay is status "diverged", not an exception. Throws InputError for bad
+/// input (after writing the stages' messages to `err`).
 RunSummary RunIntoFolder(const RunOptions& options, const std::filesystem::path& folder,
                          std::ostream& err);
 

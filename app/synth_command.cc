@@ -2,6 +2,7 @@
 
 #include <humsynth/mjcf_export/scene_mjcf.h>
 #include <humsynth/synth/analysis/topology_comparison.h>
+#include <humsynth/synth/base/atomic_file.h>
 #include <humsynth/synth/base/input_error.h>
 #include <humsynth/synth/capture/asf_amc.h>
 #include <humsynth/synth/capture/bvh.h>
@@ -63,6 +64,14 @@ std::string Format(const char* format, double value) {
   return text;
 }
 
+// A reader's notes, kept with the file's facts and logged.
+void Note(const std::vector<std::string>& notes, CaptureFacts& facts, std::ostream& log) {
+  for (const std::string& note : notes) {
+    log << "note: " << note << "\n";
+    facts.notes.push_back(note);
+  }
+}
+
 // The marker file's own facts: what `humsynth inspect` says first.
 void AddMarkerFacts(const synth::MarkerCapture& capture, const synth::MarkerSet& set,
                     CaptureFacts& facts) {
@@ -99,8 +108,8 @@ synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostre
   if (extension == ".amc") {
     const synth::AsfSkeleton skeleton = synth::ReadAsf(synth::FindAsfFor(options.capture));
     const synth::AmcMotion motion = synth::ReadAmc(options.capture, skeleton);
-    for (const std::string& note : skeleton.notes) log << "note: " << note << "\n";
-    for (const std::string& note : motion.notes) log << "note: " << note << "\n";
+    Note(skeleton.notes, f, log);
+    Note(motion.notes, f, log);
     log << "skeleton: " << skeleton.path << "\n";
     f.rows.emplace_back("format", "ASF/AMC (bones taken as segment frames)");
     f.rows.emplace_back("skeleton file", skeleton.path);
@@ -109,7 +118,7 @@ synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostre
                                        options.reference_frame.value_or(0));
   } else if (extension == ".bvh") {
     const synth::BvhMotion motion = synth::ReadBvh(options.capture);
-    for (const std::string& note : motion.notes) log << "note: " << note << "\n";
+    Note(motion.notes, f, log);
     const synth::BvhMapping mapping =
         options.bvh_map.empty() ? synth::CmuBvhMapping() : synth::ReadBvhMapping(options.bvh_map);
     f.rows.emplace_back("format", "BVH (joints taken as segment frames)");
@@ -124,7 +133,7 @@ synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostre
                                          reference);
   } else {
     const synth::MarkerCapture capture = synth::ReadMarkerCapture(options.capture);
-    for (const std::string& note : capture.notes) log << "note: " << note << "\n";
+    Note(capture.notes, f, log);
     const synth::MarkerSet set = synth::ChooseMarkerSet(options.markerset, capture);
     log << "marker set: " << set.name << "\n";
     AddMarkerFacts(capture, set, f);
@@ -165,8 +174,10 @@ SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& 
   synth::WriteSkeleton((dir / "skeleton.json").string(), result.skeleton);
   synth::WriteTrajectory((dir / "trajectory.csv").string(), result.trajectory);
   synth::WriteSegmentFrames((dir / "segments.csv").string(), frames);
-  mjcf_export::WriteAvatar((dir / "avatar.xml").string(), result.skeleton, options.avatar);
-  mjcf_export::WriteScene(dir.string());
+  run.avatar_mjcf = mjcf_export::AvatarToMjcf(result.skeleton, options.avatar);
+  synth::WriteFileAtomically((dir / "avatar.xml").string(), run.avatar_mjcf);
+  run.scene_mjcf = mjcf_export::SceneMjcf("avatar.xml");
+  synth::WriteFileAtomically((dir / "scene.xml").string(), run.scene_mjcf);
 
   char line[256];
   std::snprintf(line, sizeof line, "%-11s %-5s %-26s %9s %9s %9s %6s %8s\n", "joint", "type",

@@ -23,9 +23,11 @@ struct CaptureOptions {
   std::string display_path;
 };
 
-/// What a capture file is, in words for report.html: (fact, value) rows such as ("format", "C3D").
+/// What a capture file is, in words for report.html: (fact, value) rows such as ("format", "C3D"),
+/// and what its readers noted about it.
 struct CaptureFacts {
   std::vector<std::pair<std::string, std::string>> rows;
+  std::vector<std::string> notes;  ///< in order; the log has each as "note: …"
 };
 
 /// Segment frames of any capture humsynth reads: marker clusters fitted for C3D and TRC, joints
@@ -46,11 +48,17 @@ struct SynthOptions {
   bool compare_topologies = false;
 };
 
-/// What `humsynth synth` computed, for callers in the same process (`humsynth run`'s report).
+/// What `humsynth synth` computed, for callers in the same process (`humsynth run`'s replay,
+/// pictures and report), so that nothing it wrote has to be read back. The stages' messages are
+/// here as data: the capture's notes in `facts`, the segment fit's in frames.messages, the
+/// synthesis' in result.messages and what each joint's motion could not determine in its
+/// SkeletonJoint::observability.
 struct SynthRun {
   CaptureFacts facts;
   synth::SegmentFrames frames;
   synth::SynthesisResult result;
+  std::string avatar_mjcf;  ///< the text of avatar.xml
+  std::string scene_mjcf;   ///< the text of scene.xml, which includes avatar.xml
 };
 
 /// `humsynth synth`: writes skeleton.json, trajectory.csv, segments.csv, avatar.xml (the MJCF

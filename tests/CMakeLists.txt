@@ -51,7 +51,7 @@ humsynth_add_test(sim_test
 
 humsynth_add_test(app_test
   SOURCES app/cli_test.cc app/run_cli_test.cc
-  LIBS GTest::gtest)
+  LIBS GTest::gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(app_test PRIVATE
   HUMSYNTH_BINARY="$<TARGET_FILE:humsynth>" HUMSYNTH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(app_test PRIVATE humsynth_test_support)  # SharedDir(), sanitizer skips

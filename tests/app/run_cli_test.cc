@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -87,6 +90,72 @@ TEST(CliRun, DemoWritesTheWholeFolderAndSaysWhereTheReportIs) {
   ASSERT_EQ(RunHumsynth("demo --frames 30 -o " + dir.string()).status, 0);
   EXPECT_THAT(Read(dir / "run.json"), HasSubstr("\"status\": \"ok\""));
   EXPECT_TRUE(OnlyEntries(root, {"demo"}));
+}
+
+// `a` and `b` side by side: the same keys, strings and flags, and numbers that differ by at most
+// `relative` of the larger magnitude plus `absolute`.
+::testing::AssertionResult SameWithin(const nlohmann::json& a, const nlohmann::json& b,
+                                      double relative, double absolute,
+                                      const std::string& where = "") {
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    if (std::abs(x - y) <= relative * std::max(std::abs(x), std::abs(y)) + absolute) {
+      return ::testing::AssertionSuccess();
+    }
+    return ::testing::AssertionFailure()
+           << where << ": " << std::setprecision(17) << x << " vs " << y;
+  }
+  if (a.type() != b.type() || a.size() != b.size()) {
+    return ::testing::AssertionFailure() << where << ": " << a.dump() << " vs " << b.dump();
+  }
+  if (a.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      if (!b.contains(it.key())) return ::testing::AssertionFailure() << where << "." << it.key();
+      auto same =
+          SameWithin(it.value(), b.at(it.key()), relative, absolute, where + "." + it.key());
+      if (!same) return same;
+    }
+    return ::testing::AssertionSuccess();
+  }
+  if (a.is_array()) {
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      auto same = SameWithin(a[k], b[k], relative, absolute, where + "[" + std::to_string(k) + "]");
+      if (!same) return same;
+    }
+    return ::testing::AssertionSuccess();
+  }
+  if (a == b) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << where << ": " << a.dump() << " vs " << b.dump();
+}
+
+// `run` replays what synthesis computed in memory; `synth` then `replay` go through the files.
+// The CSV files hold 17 significant digits, which read back as the same double, so times and
+// hinge angles arrive identical, and a pose, written as its translation and unit quaternion and
+// read back re-normalised, differs by double rounding only: δ ≈ 1e-16 of a coordinate of about a
+// metre. The two tracking.json may therefore differ in the last digits only:
+// - tracking errors are distances between such poses: 1e-14 m or rad absolute, fifty times δ
+//   (seen: up to 2.2e-16);
+// - torques come from the inverse dynamics, whose second differences of the root pose over the
+//   frame interval h (1/120 s) turn δ into 4δ/h² ≈ 6e-12 of an acceleration, about 1e-12 of a
+//   hip's tens of N·m: 1e-10 relative (seen: up to 6e-13).
+// A real difference between the two paths (another model, trajectory, segment frames or option)
+// shows far above these.
+TEST(CliRun, InMemoryRunTracksAsSynthThenReplayThroughTheFiles) {
+  const fs::path root = FreshDir("in_memory");
+  ASSERT_EQ(RunHumsynth("generate --frames 40 -o " + (root / "in").string()).status, 0);
+  const std::string capture = (root / "in" / "capture.c3d").string();
+  const fs::path files = root / "files";
+  const CommandResult synth = RunHumsynth("synth " + capture + " -o " + files.string());
+  ASSERT_EQ(synth.status, 0) << synth.output;
+  const CommandResult replay = RunHumsynth("replay " + files.string());
+  ASSERT_EQ(replay.status, 0) << replay.output;
+  const fs::path memory = root / "memory";
+  const CommandResult run = RunHumsynth("run " + capture + " -o " + memory.string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  const nlohmann::json through_files = nlohmann::json::parse(Read(files / "tracking.json"));
+  const nlohmann::json in_memory = nlohmann::json::parse(Read(memory / "tracking.json"));
+  ASSERT_TRUE(in_memory.contains("dynamic"));
+  EXPECT_TRUE(SameWithin(through_files, in_memory, /*relative=*/1e-10, /*absolute=*/1e-14));
 }
 
 TEST(CliRun, RefusesAnExistingFolderUnlessForcedAndLeavesNothingOnBadInput) {

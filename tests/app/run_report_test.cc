@@ -9,9 +9,12 @@
 #include <tinyxml2.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "replay_command.h"
 #include "report/xml_test_support.h"
@@ -132,6 +135,69 @@ TEST_F(RunReportTest, RunIntoFolderWritesEveryFileOfTheRun) {
   }
   EXPECT_EQ(err.str(), "");  // progress is off and nothing failed
   EXPECT_THAT(synth::ReadFileBytes((folder / "run.log").string()), HasSubstr("marker set: "));
+}
+
+// run.log's message lines that a reader of the report should see, by kind in the order of the
+// pipeline's stages: the capture's and the pictures' notes, the segment fit's, the synthesis',
+// each joint's observability, the replays', MuJoCo's about the avatar.
+std::vector<std::string> MessagesByKind(const std::string& log) {
+  std::vector<std::string> messages;
+  for (const char* kind :
+       {"note: ", "segments: ", "synthesis: ", "observability: ", "replay ", "MuJoCo: "}) {
+    std::istringstream lines(log);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind(kind, 0) == 0) messages.push_back(line);
+    }
+  }
+  return messages;
+}
+
+TEST_F(RunReportTest, NotesAreTheStagesMessagesInTheWordsOfRunLog) {
+  // The pelvis lost for five frames: the synthesis interpolates the hips' angles there and the
+  // replay bridges the root. Two markers of the left foot swapped in one frame: the segment fit
+  // says its frame turned faster than a body can.
+  synth::PerformerOptions performer;
+  performer.frames = 40;
+  synth::Performer p = synth::GeneratePerformer(performer);
+  for (const std::string& label : *p.marker_set.find("pelvis")) {
+    const int k = p.markers.MarkerIndex(label);
+    for (int f = 10; f < 15; ++f) p.markers.position(f, k).setConstant(std::nan(""));
+  }
+  const std::vector<std::string>& foot = *p.marker_set.find("foot_l");
+  std::swap(p.markers.position(20, p.markers.MarkerIndex(foot[0])),
+            p.markers.position(20, p.markers.MarkerIndex(foot[1])));
+  synth::WritePerformer(p, (*dir_ / "gappy").string());
+  const fs::path folder = *dir_ / "notes";
+  fs::create_directories(folder);
+  RunOptions options;
+  options.synth.capture.capture = (*dir_ / "gappy" / "capture.c3d").string();
+  std::ostringstream err;
+  RunIntoFolder(options, folder, err);
+
+  tinyxml2::XMLDocument doc;
+  ASSERT_TRUE(ParsesAsXml(synth::ReadFileBytes((folder / "report.html").string()), doc));
+  const auto tables = Elements(doc, "table");
+  ASSERT_FALSE(tables.empty());
+  const tinyxml2::XMLElement* notes_table = tables.back();
+  ASSERT_STREQ(notes_table->FirstChildElement("thead")
+                   ->FirstChildElement("tr")
+                   ->FirstChildElement("th")
+                   ->GetText(),
+               "note");
+  std::vector<std::string> notes;
+  for (const tinyxml2::XMLElement* row =
+           notes_table->FirstChildElement("tbody")->FirstChildElement("tr");
+       row; row = row->NextSiblingElement("tr")) {
+    notes.push_back(row->FirstChildElement("td")->GetText());
+  }
+  const std::vector<std::string> expected =
+      MessagesByKind(synth::ReadFileBytes((folder / "run.log").string()));
+  EXPECT_EQ(notes, expected);
+  for (const char* kind : {"segments: ", "synthesis: ", "observability: ", "replay "}) {
+    EXPECT_TRUE(std::any_of(notes.begin(), notes.end(),
+                            [&](const std::string& n) { return n.rfind(kind, 0) == 0; }))
+        << "no note of kind '" << kind << "': the capture should give one";
+  }
 }
 
 }  // namespace
