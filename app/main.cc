@@ -28,7 +28,7 @@
 
 namespace {
 
-// Exit statuses (DESIGN.md): 0 success, 2 bad input or usage, 1 anything else.
+// Exit statuses (docs/file-formats.md): 0 success, 2 bad input or usage, 1 anything else.
 constexpr int kBadInput = 2;
 constexpr int kFailure = 1;
 
@@ -61,19 +61,71 @@ std::set<std::string> OptionNames(const CLI::App& command) {
   return names;
 }
 
-}  // namespace
+// Each command's options as CLI11 fills them while parsing, and the command they belong to.
+// CLI11 keeps pointers to the fields, so a CommandLine stays where it was made.
+struct InspectCommand {
+  humsynth::app::InspectOptions options;
+  CLI::App* command = nullptr;
+};
 
-int main(int argc, char** argv) {
-  humsynth::app::KeepFreedArraysInTheHeap();
-  CLI::App app{"humsynth: turn motion capture of a person into a humanoid MuJoCo can run"};
-  app.set_version_flag("--version", std::string("humsynth ") + HUMSYNTH_VERSION);
-  app.require_subcommand(0, 1);
+struct GenerateCommand {
+  humsynth::synth::PerformerOptions performer;
+  std::string dir;
+  std::string motion = "walk";
+  CLI::App* command = nullptr;
+};
 
-  CLI::App* self_check = app.add_subcommand(
-      "self-check", "compose the paper's joints as dual quaternions and check them against MuJoCo");
+struct SynthCommand {
+  humsynth::app::SynthOptions options;
+  int reference_frame = -1;
+  CLI::App* command = nullptr;
+};
 
-  humsynth::app::InspectOptions inspect;
-  CLI::App* inspect_cmd = app.add_subcommand(
+struct ReplayCommand {
+  humsynth::app::ReplayCommandOptions options;
+  CLI::App* command = nullptr;
+};
+
+struct RunCommand {
+  humsynth::app::RunOptions options;
+  int reference_frame = -1;
+  bool quiet = false;
+  CLI::App* command = nullptr;
+};
+
+struct DemoCommand {
+  humsynth::app::DemoOptions options;
+  std::string motion = "walk";
+  bool quiet = false;
+  CLI::App* command = nullptr;
+};
+
+struct BatchCommand {
+  humsynth::app::BatchOptions options;
+  humsynth::app::SynthOptions synth;
+  humsynth::app::ReplayCommandOptions replay;
+  int reference_frame = -1;
+  bool quiet = false;
+  std::set<std::string> stage_options;  // what every child `run` is given as the batch was
+  CLI::App* command = nullptr;
+};
+
+struct CommandLine {
+  CLI::App* self_check = nullptr;
+  InspectCommand inspect;
+  GenerateCommand generate;
+  SynthCommand synth;
+  ReplayCommand replay;
+  RunCommand run;
+  DemoCommand demo;
+  BatchCommand batch;
+  humsynth::app::RenderCommandOptions render_options;
+  CLI::App* render = nullptr;
+};
+
+void AddInspect(CLI::App& app, InspectCommand& c) {
+  humsynth::app::InspectOptions& inspect = c.options;
+  CLI::App* inspect_cmd = c.command = app.add_subcommand(
       "inspect", "what a capture file holds: format, frames, rate, labels, gaps");
   inspect_cmd->add_option("capture", inspect.capture, "a .c3d, .trc or .bvh file")->required();
   inspect_cmd->add_flag("--json", inspect.json, "print a JSON object instead of text");
@@ -88,14 +140,14 @@ int main(int argc, char** argv) {
                           "humsynth.markerset/1 file (default: automatic)");
   inspect_cmd->add_option("--up", inspect.up, "with --segments: the capture's up axis")
       ->check(CLI::IsMember({"x", "y", "z"}));
+}
 
-  humsynth::synth::PerformerOptions generate;
-  std::string generate_dir;
-  std::string motion = "walk";
-  CLI::App* generate_cmd = app.add_subcommand(
+void AddGenerate(CLI::App& app, GenerateCommand& c) {
+  humsynth::synth::PerformerOptions& generate = c.performer;
+  CLI::App* generate_cmd = c.command = app.add_subcommand(
       "generate",
       "write a synthetic performer with a known skeleton (C3D, TRC, marker set, truth)");
-  generate_cmd->add_option("--motion", motion, "walk, arms, legs, wander, dance or rom")
+  generate_cmd->add_option("--motion", c.motion, "walk, arms, legs, wander, dance or rom")
       ->capture_default_str();
   generate_cmd->add_option("--noise", generate.noise_mm, "marker noise, mm (standard deviation)")
       ->capture_default_str();
@@ -109,18 +161,21 @@ int main(int argc, char** argv) {
   generate_cmd->add_option("--rate", generate.rate_hz, "frame rate, Hz")->capture_default_str();
   generate_cmd->add_option("--seed", generate.seed, "random seed: same seed, same performer")
       ->capture_default_str();
-  generate_cmd->add_option("-o,--output", generate_dir, "output folder")->required();
+  generate_cmd->add_option("-o,--output", c.dir, "output folder")->required();
+}
 
-  humsynth::app::SynthOptions synth;
-  int reference_frame = -1;
-  CLI::App* synth_cmd = app.add_subcommand(
+void AddSynth(CLI::App& app, SynthCommand& c) {
+  humsynth::app::SynthOptions& synth = c.options;
+  CLI::App* synth_cmd = c.command = app.add_subcommand(
       "synth", "synthesize the skeleton and joint trajectories of a capture (the paper's method)");
   synth_cmd->add_option("capture", synth.capture.capture, "a .c3d, .trc or .bvh file")->required();
-  humsynth::app::AddSynthOptions(*synth_cmd, synth, reference_frame);
+  humsynth::app::AddSynthOptions(*synth_cmd, synth, c.reference_frame);
   synth_cmd->add_option("-o,--output", synth.output, "output folder")->required();
+}
 
-  humsynth::app::ReplayCommandOptions replay;
-  CLI::App* replay_cmd = app.add_subcommand(
+void AddReplay(CLI::App& app, ReplayCommand& c) {
+  humsynth::app::ReplayCommandOptions& replay = c.options;
+  CLI::App* replay_cmd = c.command = app.add_subcommand(
       "replay",
       "replay DIR's trajectory on its avatar in MuJoCo and measure how closely it follows the "
       "capture (tracking.csv, tracking.json)");
@@ -128,11 +183,11 @@ int main(int argc, char** argv) {
       ->add_option("dir", replay.dir, "a folder with avatar.xml, trajectory.csv, segments.csv")
       ->required();
   humsynth::app::AddReplayOptions(*replay_cmd, replay);
+}
 
-  humsynth::app::RunOptions run;
-  int run_reference_frame = -1;
-  bool run_quiet = false;
-  CLI::App* run_cmd = app.add_subcommand(
+void AddRun(CLI::App& app, RunCommand& c) {
+  humsynth::app::RunOptions& run = c.options;
+  CLI::App* run_cmd = c.command = app.add_subcommand(
       "run",
       "the whole pipeline on one capture: segment frames, synthesis, avatar, kinematic and "
       "dynamic replay, report.html");
@@ -145,10 +200,10 @@ int main(int argc, char** argv) {
   run_cmd->add_flag(
       "--force", run.force,
       "replace the output folder if it exists and humsynth wrote it (holds run.json)");
-  run_cmd->add_flag("--quiet", run_quiet,
+  run_cmd->add_flag("--quiet", c.quiet,
                     "no progress lines (none either when stderr is no "
                     "terminal)");
-  humsynth::app::AddSynthOptions(*run_cmd, run.synth, run_reference_frame);
+  humsynth::app::AddSynthOptions(*run_cmd, run.synth, c.reference_frame);
   humsynth::app::AddReplayOptions(*run_cmd, run.replay);
   run_cmd->footer(
       "writes skeleton.json, trajectory.csv, segments.csv, avatar.xml, scene.xml, tracking.csv, "
@@ -156,12 +211,12 @@ int main(int argc, char** argv) {
       "summary per chain. Open report.html in a browser; mujoco-simulate DIR/scene.xml shows the "
       "avatar.\n" +
       std::string(kExitCodes));
+}
 
-  humsynth::app::DemoOptions demo;
+void AddDemo(CLI::App& app, DemoCommand& c) {
+  humsynth::app::DemoOptions& demo = c.options;
   demo.run.output = "build/demo";
-  std::string demo_motion = "walk";
-  bool demo_quiet = false;
-  CLI::App* demo_cmd = app.add_subcommand(
+  CLI::App* demo_cmd = c.command = app.add_subcommand(
       "demo",
       "generate a synthetic performer and run the whole pipeline on it (the README's "
       "main job)");
@@ -170,21 +225,19 @@ int main(int argc, char** argv) {
                    "output folder (replaced if it exists): report.html, the avatar, and the "
                    "performer in performer/")
       ->capture_default_str();
-  demo_cmd->add_option("--motion", demo_motion, "walk, arms, legs, wander, dance or rom")
+  demo_cmd->add_option("--motion", c.motion, "walk, arms, legs, wander, dance or rom")
       ->capture_default_str();
   demo_cmd->add_option("--frames", demo.performer.frames, "number of frames")
       ->capture_default_str();
   demo_cmd->add_option("--seed", demo.performer.seed, "random seed: same seed, same performer")
       ->capture_default_str();
-  demo_cmd->add_flag("--quiet", demo_quiet, "no progress lines");
+  demo_cmd->add_flag("--quiet", c.quiet, "no progress lines");
   demo_cmd->footer(kExitCodes);
+}
 
-  humsynth::app::BatchOptions batch;
-  humsynth::app::SynthOptions batch_synth;
-  humsynth::app::ReplayCommandOptions batch_replay;
-  int batch_reference_frame = -1;
-  bool batch_quiet = false;
-  CLI::App* batch_cmd = app.add_subcommand(
+void AddBatch(CLI::App& app, BatchCommand& c) {
+  humsynth::app::BatchOptions& batch = c.options;
+  CLI::App* batch_cmd = c.command = app.add_subcommand(
       "batch",
       "run many captures, each in its own child process and folder, with a summary "
       "table and an index page");
@@ -206,14 +259,13 @@ int main(int argc, char** argv) {
                         "I/N: run only the captures whose position in the list (counted from 0) "
                         "modulo N is I, with I counted from 0: for Slurm, --shard "
                         "$SLURM_ARRAY_TASK_ID/N with --array=0-(N-1)");
-  batch_cmd->add_flag("--quiet", batch_quiet, "no progress lines");
+  batch_cmd->add_flag("--quiet", c.quiet, "no progress lines");
   const std::set<std::string> before_stage_options = OptionNames(*batch_cmd);
-  humsynth::app::AddSynthOptions(*batch_cmd, batch_synth, batch_reference_frame);
-  humsynth::app::AddReplayOptions(*batch_cmd, batch_replay);
-  std::set<std::string> stage_options;
+  humsynth::app::AddSynthOptions(*batch_cmd, c.synth, c.reference_frame);
+  humsynth::app::AddReplayOptions(*batch_cmd, c.replay);
   for (const std::string& name : OptionNames(*batch_cmd)) {
     if (!before_stage_options.count(name) && name != "--markerset" && name != "--up") {
-      stage_options.insert(name);
+      c.stage_options.insert(name);
     }
   }
   batch_cmd->footer(
@@ -222,9 +274,86 @@ int main(int argc, char** argv) {
       "whose folder is complete (DIR/<name>/run.json) is skipped when the batch is run again. "
       "Exit status: 0 every capture of this shard has a report, 1 some failed (each reason is in "
       "summary.csv and DIR/logs/), 2 bad usage.");
+}
 
-  humsynth::app::RenderCommandOptions render;
-  CLI::App* render_cmd = humsynth::app::AddRenderCommand(app, render);
+// Every command, in the order --help lists them.
+void AddCommands(CLI::App& app, CommandLine& c) {
+  c.self_check = app.add_subcommand(
+      "self-check", "compose the paper's joints as dual quaternions and check them against MuJoCo");
+  AddInspect(app, c.inspect);
+  AddGenerate(app, c.generate);
+  AddSynth(app, c.synth);
+  AddReplay(app, c.replay);
+  AddRun(app, c.run);
+  AddDemo(app, c.demo);
+  AddBatch(app, c.batch);
+  c.render = humsynth::app::AddRenderCommand(app, c.render_options);
+}
+
+// Runs the command the line parsed to; its exit status. Throws what the command throws.
+int Execute(const CLI::App& app, CommandLine& c) {
+  if (c.self_check->parsed()) return humsynth::app::RunSelfCheck(std::cout);
+  if (c.inspect.command->parsed()) {
+    humsynth::app::RunInspect(c.inspect.options, std::cout);
+    return 0;
+  }
+  if (c.synth.command->parsed()) {
+    humsynth::app::SynthOptions& synth = c.synth.options;
+    if (c.synth.reference_frame >= 0) synth.capture.reference_frame = c.synth.reference_frame;
+    humsynth::app::RunSynth(synth, std::cout, std::cerr);
+    return 0;
+  }
+  if (c.replay.command->parsed()) {
+    c.replay.options.progress = isatty(STDERR_FILENO) != 0;
+    humsynth::app::RunReplay(c.replay.options, std::cout, std::cerr);
+    return 0;
+  }
+  if (c.render->parsed()) {
+    humsynth::app::RunRender(c.render_options, std::cout, std::cerr);
+    return 0;
+  }
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  if (c.run.command->parsed()) {
+    humsynth::app::RunOptions& run = c.run.options;
+    if (c.run.reference_frame >= 0) run.synth.capture.reference_frame = c.run.reference_frame;
+    run.progress = terminal && !c.run.quiet;
+    humsynth::app::RunCapture(run, std::cout, std::cerr);
+    return 0;
+  }
+  if (c.demo.command->parsed()) {
+    humsynth::app::DemoOptions& demo = c.demo.options;
+    demo.performer.motion = humsynth::synth::ParsePerformerMotion(c.demo.motion, "--motion");
+    demo.run.progress = terminal && !c.demo.quiet;
+    humsynth::app::RunDemo(demo, std::cout, std::cerr);
+    return 0;
+  }
+  if (c.batch.command->parsed()) {
+    humsynth::app::BatchOptions& batch = c.batch.options;
+    batch.markerset = c.batch.synth.capture.markerset;
+    batch.up = c.batch.synth.capture.up;
+    batch.run_arguments = PassThrough(*c.batch.command, c.batch.stage_options);
+    batch.progress = terminal && !c.batch.quiet;
+    return humsynth::app::RunBatch(batch, std::cout, std::cerr);
+  }
+  if (c.generate.command->parsed()) {
+    c.generate.performer.motion =
+        humsynth::synth::ParsePerformerMotion(c.generate.motion, "--motion");
+    humsynth::app::RunGenerate(c.generate.performer, c.generate.dir, std::cout);
+    return 0;
+  }
+  std::cout << app.help();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  humsynth::app::KeepFreedArraysInTheHeap();
+  CLI::App app{"humsynth: turn motion capture of a person into a humanoid MuJoCo can run"};
+  app.set_version_flag("--version", std::string("humsynth ") + HUMSYNTH_VERSION);
+  app.require_subcommand(0, 1);
+  CommandLine commands;
+  AddCommands(app, commands);
 
   try {
     app.parse(argc, argv);
@@ -235,52 +364,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (self_check->parsed()) return humsynth::app::RunSelfCheck(std::cout);
-    if (inspect_cmd->parsed()) {
-      humsynth::app::RunInspect(inspect, std::cout);
-      return 0;
-    }
-    if (synth_cmd->parsed()) {
-      if (reference_frame >= 0) synth.capture.reference_frame = reference_frame;
-      humsynth::app::RunSynth(synth, std::cout, std::cerr);
-      return 0;
-    }
-    if (replay_cmd->parsed()) {
-      replay.progress = isatty(STDERR_FILENO) != 0;
-      humsynth::app::RunReplay(replay, std::cout, std::cerr);
-      return 0;
-    }
-    if (render_cmd->parsed()) {
-      humsynth::app::RunRender(render, std::cout, std::cerr);
-      return 0;
-    }
-    const bool terminal = isatty(STDERR_FILENO) != 0;
-    if (run_cmd->parsed()) {
-      if (run_reference_frame >= 0) run.synth.capture.reference_frame = run_reference_frame;
-      run.progress = terminal && !run_quiet;
-      humsynth::app::RunCapture(run, std::cout, std::cerr);
-      return 0;
-    }
-    if (demo_cmd->parsed()) {
-      demo.performer.motion = humsynth::synth::ParsePerformerMotion(demo_motion, "--motion");
-      demo.run.progress = terminal && !demo_quiet;
-      humsynth::app::RunDemo(demo, std::cout, std::cerr);
-      return 0;
-    }
-    if (batch_cmd->parsed()) {
-      batch.markerset = batch_synth.capture.markerset;
-      batch.up = batch_synth.capture.up;
-      batch.run_arguments = PassThrough(*batch_cmd, stage_options);
-      batch.progress = terminal && !batch_quiet;
-      return humsynth::app::RunBatch(batch, std::cout, std::cerr);
-    }
-    if (generate_cmd->parsed()) {
-      generate.motion = humsynth::synth::ParsePerformerMotion(motion, "--motion");
-      humsynth::app::RunGenerate(generate, generate_dir, std::cout);
-      return 0;
-    }
-    std::cout << app.help();
-    return 0;
+    return Execute(app, commands);
   } catch (const humsynth::InputError& e) {
     std::cerr << "humsynth: " << e.what() << "\n";
     return kBadInput;
