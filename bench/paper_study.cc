@@ -514,34 +514,34 @@ std::string Csv(const std::vector<CaseResult>& cases) {
   return out.str();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The command line: where the real captures are, where the tables go, how long a capture may be.
+struct StudyOptions {
   fs::path shared = HUMSYNTH_DEFAULT_SHARED_DIR;
-  if (const char* env = std::getenv("HUMSYNTH_SHARED_DIR"); env && *env) shared = env;
   std::string out_path;
   int max_frames = 2000;
+};
+
+// False, after the usage line, for an argument the study does not know.
+bool ParseArguments(int argc, char** argv, StudyOptions& options) {
+  if (const char* env = std::getenv("HUMSYNTH_SHARED_DIR"); env && *env) options.shared = env;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if ((arg == "--shared" || arg == "--out" || arg == "--max-frames") && i + 1 < argc) {
       const std::string value = argv[++i];
-      if (arg == "--shared") shared = value;
-      if (arg == "--out") out_path = value;
-      if (arg == "--max-frames") max_frames = std::max(10, std::atoi(value.c_str()));
+      if (arg == "--shared") options.shared = value;
+      if (arg == "--out") options.out_path = value;
+      if (arg == "--max-frames") options.max_frames = std::max(10, std::atoi(value.c_str()));
     } else {
       std::fprintf(stderr, "usage: paper_study [--shared DIR] [--out FILE.md] [--max-frames N]\n");
-      return 2;
+      return false;
     }
   }
-  const auto start = std::chrono::steady_clock::now();
-  Report report;
-  report.Text("# humsynth: the paper's study (Sect. V, Fig. 6 and 7) reproduced\n");
-  report.Text(
-      "Whole skeleton per case: SynthesizeSkeleton with default options (hierarchical, Ceres LM "
-      "per joint, local origin, paper's metric). 'mean eps' = the paper's 8-component error "
-      "averaged over frames; pos/rot = RMS over frames at the child segment's origin; ms/joint = "
-      "SolveJoint's time (structure and all frames' angles), one core.");
+  return true;
+}
 
+// Every case study, each said on stdout as it finishes; a note in the report when the real
+// captures are absent.
+std::vector<CaseResult> RunCases(const StudyOptions& options, Report& report) {
   std::vector<CaseResult> cases;
   auto run = [&](CaseResult r) {
     if (r.error.empty()) {
@@ -592,88 +592,116 @@ int main(int argc, char** argv) {
       {"shoulder_arm_vicon", "shoulder_arm_vicon/Vicon.c3d"},
       {"cmu_bvh_131_01", "cmu_bvh_131/131_01.bvh"},
   };
-  if (!fs::is_directory(shared / "mocap")) {
-    report.Text("\nNOTE: " + (shared / "mocap").string() +
+  const fs::path mocap = options.shared / "mocap";
+  if (!fs::is_directory(mocap)) {
+    report.Text("\nNOTE: " + mocap.string() +
                 " is absent (pass --shared DIR or set HUMSYNTH_SHARED_DIR): the real captures "
                 "are skipped; only the generated cases follow.");
   } else {
-    for (const auto& [name, file] : real) run(RealCase(name, shared / "mocap" / file, max_frames));
+    for (const auto& [name, file] : real) run(RealCase(name, mocap / file, options.max_frames));
   }
+  return cases;
+}
 
+void CaseTable(Report& report, const std::vector<CaseResult>& cases, int max_frames) {
   report.Heading("Case studies");
   report.Text("Real captures with more than " + std::to_string(max_frames) +
               " frames are subsampled to at most that many (every k-th frame) to keep the study "
               "to a few minutes; each uses the automatically chosen marker set.\n");
-  {
-    std::vector<std::vector<std::string>> rows;
-    for (const CaseResult& c : cases) {
-      rows.push_back({c.name, c.real ? "real" : "synthetic", std::to_string(c.joints.size()),
-                      c.error.empty() ? c.note : "FAILED: " + c.error});
-    }
-    report.Table({"case", "data", "joints", "source"}, rows);
+  std::vector<std::vector<std::string>> rows;
+  for (const CaseResult& c : cases) {
+    rows.push_back({c.name, c.real ? "real" : "synthetic", std::to_string(c.joints.size()),
+                    c.error.empty() ? c.note : "FAILED: " + c.error});
   }
+  report.Table({"case", "data", "joints", "source"}, rows);
+}
 
+// The paper's times beside ours: milliseconds per joint and capture frames per second.
+void Speed(Report& report, const std::vector<CaseResult>& cases) {
+  Aggregate all;
+  for (const CaseResult& c : cases) {
+    for (const JointRow& r : c.joints) all.Add(r);
+  }
+  report.Text("\nPaper: 1.263-6.353 ms per joint on average (except MC-ARMS); here " +
+              Num(all.ms.value(), 2) + " ms per joint on average over " +
+              std::to_string(all.joints) + " joints, " + Num(all.frames.value(), 0) +
+              " frames each on average.");
+  // The paper's 42.44 fps: frames synthesized per second with all 13 joints solved per frame.
+  double frames = 0, seconds = 0;
+  for (const CaseResult& c : cases) {
+    double case_seconds = 0;
+    int case_frames = 0;
+    for (const JointRow& r : c.joints) {
+      case_seconds += 1e-3 * r.ms;
+      case_frames = std::max(case_frames, r.frames);
+    }
+    frames += case_frames;
+    seconds += case_seconds;
+  }
+  report.Text("Paper: 42.44 fps on average; here " + Num(frames / seconds, 0) +
+              " capture frames/s (all solved joints' SolveJoint time, summed over cases).");
+}
+
+void EveryJoint(Report& report, const std::vector<CaseResult>& cases) {
+  std::vector<std::vector<std::string>> rows;
+  for (const CaseResult& c : cases) {
+    for (const JointRow& r : c.joints) {
+      rows.push_back({r.case_name, r.joint, TypeName(r.type), std::to_string(r.frames),
+                      Num(r.eps_mean, 5), Num(r.position_mm, 2), Num(r.rotation_deg, 2),
+                      Num(r.ms, 2), Num(r.centre_error_mm, 2), Num(r.axis_error_deg, 2),
+                      r.frames_needed ? std::to_string(r.frames_needed) : ">40"});
+    }
+  }
+  report.Heading("Every joint");
+  report.Table({"case", "joint", "type", "frames", "mean eps", "pos mm", "rot deg", "ms",
+                "truth centre mm", "truth axis deg", "frames needed"},
+               rows);
+}
+
+// --out: the Markdown and, beside it, the CSV. False when the Markdown could not be written.
+bool WriteTables(const std::string& out_path, const Report& report,
+                 const std::vector<CaseResult>& cases) {
+  std::ofstream md(out_path);
+  md << report.text();
+  fs::path csv = out_path;
+  csv.replace_extension(".csv");
+  std::ofstream(csv) << Csv(cases);
+  if (!md) {
+    std::fprintf(stderr, "paper_study: could not write %s\n", out_path.c_str());
+    return false;
+  }
+  std::printf("wrote %s and %s\n", out_path.c_str(), csv.string().c_str());
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  StudyOptions options;
+  if (!ParseArguments(argc, argv, options)) return 2;
+  const auto start = std::chrono::steady_clock::now();
+  Report report;
+  report.Text("# humsynth: the paper's study (Sect. V, Fig. 6 and 7) reproduced\n");
+  report.Text(
+      "Whole skeleton per case: SynthesizeSkeleton with default options (hierarchical, Ceres LM "
+      "per joint, local origin, paper's metric). 'mean eps' = the paper's 8-component error "
+      "averaged over frames; pos/rot = RMS over frames at the child segment's origin; ms/joint = "
+      "SolveJoint's time (structure and all frames' angles), one core.");
+  const std::vector<CaseResult> cases = RunCases(options, report);
+
+  CaseTable(report, cases, options.max_frames);
   Fig6(report, cases, "Fig. 6: per chain, averaged over all case studies", 0);
   Fig6(report, cases, "Fig. 6 (synthetic cases only)", 1);
   Fig6(report, cases, "Fig. 6 (real captures only)", 2);
-  {
-    Aggregate all;
-    for (const CaseResult& c : cases) {
-      for (const JointRow& r : c.joints) all.Add(r);
-    }
-    report.Text("\nPaper: 1.263-6.353 ms per joint on average (except MC-ARMS); here " +
-                Num(all.ms.value(), 2) + " ms per joint on average over " +
-                std::to_string(all.joints) + " joints, " + Num(all.frames.value(), 0) +
-                " frames each on average.");
-    // The paper's 42.44 fps: frames synthesized per second with all 13 joints solved per frame.
-    double frames = 0, seconds = 0;
-    for (const CaseResult& c : cases) {
-      double case_seconds = 0;
-      int case_frames = 0;
-      for (const JointRow& r : c.joints) {
-        case_seconds += 1e-3 * r.ms;
-        case_frames = std::max(case_frames, r.frames);
-      }
-      frames += case_frames;
-      seconds += case_seconds;
-    }
-    report.Text("Paper: 42.44 fps on average; here " + Num(frames / seconds, 0) +
-                " capture frames/s (all solved joints' SolveJoint time, summed over cases).");
-  }
+  Speed(report, cases);
   Fig7(report, cases);
   ClaimS(report, cases);
   ClaimFrames(report, cases);
-
-  {
-    std::vector<std::vector<std::string>> rows;
-    for (const CaseResult& c : cases) {
-      for (const JointRow& r : c.joints) {
-        rows.push_back({r.case_name, r.joint, TypeName(r.type), std::to_string(r.frames),
-                        Num(r.eps_mean, 5), Num(r.position_mm, 2), Num(r.rotation_deg, 2),
-                        Num(r.ms, 2), Num(r.centre_error_mm, 2), Num(r.axis_error_deg, 2),
-                        r.frames_needed ? std::to_string(r.frames_needed) : ">40"});
-      }
-    }
-    report.Heading("Every joint");
-    report.Table({"case", "joint", "type", "frames", "mean eps", "pos mm", "rot deg", "ms",
-                  "truth centre mm", "truth axis deg", "frames needed"},
-                 rows);
-  }
+  EveryJoint(report, cases);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.Text("\nStudy time: " + Num(seconds, 1) + " s.");
 
-  if (!out_path.empty()) {
-    std::ofstream md(out_path);
-    md << report.text();
-    fs::path csv = out_path;
-    csv.replace_extension(".csv");
-    std::ofstream(csv) << Csv(cases);
-    if (!md) {
-      std::fprintf(stderr, "paper_study: could not write %s\n", out_path.c_str());
-      return 1;
-    }
-    std::printf("wrote %s and %s\n", out_path.c_str(), csv.string().c_str());
-  }
+  if (!options.out_path.empty() && !WriteTables(options.out_path, report, cases)) return 1;
   return 0;
 }
