@@ -3,7 +3,7 @@
 #include <humsynth/synth/capture/asf_amc.h>
 #include <humsynth/synth/capture/bvh.h>
 #include <humsynth/synth/base/input_error.h>
-#include <humsynth/synth/capture/marker_capture.h>
+#include <humsynth/synth/capture/capture_reader.h>
 #include <humsynth/synth/capture/marker_set.h>
 #include <humsynth/synth/framing/segment_fit.h>
 

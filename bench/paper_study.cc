@@ -15,7 +15,7 @@
 #include <humsynth/synth/math/error_metric.h>
 #include <humsynth/synth/synthesis/joint_estimate.h>
 #include <humsynth/synth/synthesis/joint_synthesis.h>
-#include <humsynth/synth/capture/marker_capture.h>
+#include <humsynth/synth/capture/capture_reader.h>
 #include <humsynth/synth/capture/marker_set.h>
 #include <humsynth/synth/synthetic/performer.h>
 #include <humsynth/synth/framing/segment_fit.h>

@@ -21,8 +21,7 @@ humsynth_add_library(synth
     src/capture/bvh.cc
     src/capture/c3d_reader.cc
     src/capture/c3d_writer.cc
-    src/capture/marker_capture.cc
-    src/capture/marker_capture_reader.cc
+    src/capture/capture_reader.cc
     "${CMAKE_CURRENT_BINARY_DIR}/embedded_marker_sets.cc"
     src/capture/marker_set.cc
     src/capture/trc.cc
@@ -37,6 +36,8 @@ humsynth_add_library(synth
     src/model/body_model.cc
     src/model/example_chains.cc
     src/model/joint_models.cc
+    src/model/marker_capture.cc
+    src/model/marker_set.cc
     src/model/segment_frames.cc
     src/model/skeleton.cc
     src/model/topology.cc

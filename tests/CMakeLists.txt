@@ -23,6 +23,8 @@ humsynth_add_test(synth_test
     synth/math/dual_quaternion_test.cc
     synth/math/error_metric_test.cc
     synth/model/joint_models_test.cc
+    synth/model/marker_capture_test.cc
+    synth/model/marker_set_test.cc
     synth/synthesis/convergence_callback_test.cc
     synth/synthesis/joint_estimate_test.cc
     synth/synthesis/joint_observability_test.cc

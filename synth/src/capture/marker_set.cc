@@ -44,23 +44,6 @@ MarkerSet WithSides(std::string name,
 
 }  // namespace
 
-const std::vector<std::string>* MarkerSet::find(const std::string& segment) const {
-  for (const auto& [name, labels] : segments) {
-    if (name == segment) return &labels;
-  }
-  return nullptr;
-}
-
-std::vector<std::string> MarkerSet::AllLabels() const {
-  std::vector<std::string> all;
-  for (const auto& [name, labels] : segments) {
-    for (const std::string& label : labels) {
-      if (std::find(all.begin(), all.end(), label) == all.end()) all.push_back(label);
-    }
-  }
-  return all;
-}
-
 MarkerSet PluginGaitMarkerSet() {
   return WithSides("plug-in-gait",
                    {{"pelvis", {"LASI", "RASI", "LPSI", "RPSI", "SACR"}},

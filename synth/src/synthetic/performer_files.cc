@@ -1,5 +1,6 @@
 #include <humsynth/synth/base/atomic_file.h>
 #include <humsynth/synth/capture/c3d.h>
+#include <humsynth/synth/capture/marker_set.h>
 #include <humsynth/synth/capture/trc.h>
 #include <humsynth/synth/io/skeleton_json.h>
 #include <humsynth/synth/io/trajectory_csv.h>

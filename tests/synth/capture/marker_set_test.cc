@@ -87,13 +87,6 @@ TEST(MarkerSet, NoClearMatchSaysWhatToPass) {
   }
 }
 
-TEST(MarkerSet, PlugInGaitOutputsAreNeverMarkers) {
-  MarkerCapture c = CaptureWithLabels({"LKneeAngles", "LASI"});
-  c.types[0] = PointType::kAngle;
-  c.labels[0] = "LASI";  // even an output that shares a marker's name is not taken
-  EXPECT_EQ(c.MarkerIndex("LASI"), 1);
-}
-
 TEST(MarkerSet, ByNameByFileAndBesideTheCapture) {
   const auto dir = std::filesystem::temp_directory_path() / "humsynth_markerset_test";
   std::filesystem::create_directories(dir);

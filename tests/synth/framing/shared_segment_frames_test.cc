@@ -4,7 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <humsynth/synth/capture/bvh.h>
-#include <humsynth/synth/capture/marker_capture.h>
+#include <humsynth/synth/capture/capture_reader.h>
 #include <humsynth/synth/capture/marker_set.h>
 #include <humsynth/synth/framing/segment_fit.h>
 

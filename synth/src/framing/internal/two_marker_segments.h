@@ -1,7 +1,7 @@
 #pragma once
 
-#include <humsynth/synth/capture/marker_capture.h>
-#include <humsynth/synth/capture/marker_set.h>
+#include <humsynth/synth/model/marker_capture.h>
+#include <humsynth/synth/model/marker_set.h>
 #include <humsynth/synth/framing/segment_fit.h>
 
 #include <string>

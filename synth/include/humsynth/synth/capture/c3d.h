@@ -4,7 +4,7 @@
 /// and float storage (the sign of POINT:SCALE), POINT:UNITS mm/cm/m (converted to metres here);
 /// residual < 0, exact (0,0,0) and NaN coordinates all mean missing; analog samples are skipped.
 
-#include <humsynth/synth/capture/marker_capture.h>
+#include <humsynth/synth/model/marker_capture.h>
 
 #include <string>
 #include <string_view>

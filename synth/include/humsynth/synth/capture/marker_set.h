@@ -1,25 +1,16 @@
 #pragma once
 
-/// Marker sets (`humsynth.markerset/1` in DESIGN.md): which marker labels move with each segment.
+/// Marker sets (`humsynth.markerset/1` in docs/file-formats.md): the built-in sets, marker-set
+/// files, and the choice of a set for a capture.
 
-#include <humsynth/synth/capture/marker_capture.h>
+#include <humsynth/synth/model/marker_capture.h>
+#include <humsynth/synth/model/marker_set.h>
 
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace humsynth::synth {
-
-struct MarkerSet {
-  std::string name;
-  /// (segment, labels) in Segments() order; a label may serve two segments.
-  std::vector<std::pair<std::string, std::vector<std::string>>> segments;
-
-  /// The labels of `segment`, or nullptr.
-  const std::vector<std::string>* find(const std::string& segment) const;
-  /// Every label once, in first-use order.
-  std::vector<std::string> AllLabels() const;
-};
 
 /// Vicon Plug-in Gait full body (LFHD … RTOE; pelvis by LASI RASI LPSI RPSI or SACR).
 MarkerSet PluginGaitMarkerSet();

@@ -2,7 +2,7 @@
 
 /// TRC marker files (OpenSim, MOTEK, Motion Analysis): tab-separated text with a 5-line header.
 
-#include <humsynth/synth/capture/marker_capture.h>
+#include <humsynth/synth/model/marker_capture.h>
 
 #include <string>
 #include <string_view>

@@ -3,8 +3,8 @@
 /// Segment frames from marker clusters: per frame, the least-squares rigid motion of each
 /// segment's visible markers (at least 3) away from their shape at the reference frame.
 
-#include <humsynth/synth/capture/marker_capture.h>
-#include <humsynth/synth/capture/marker_set.h>
+#include <humsynth/synth/model/marker_capture.h>
+#include <humsynth/synth/model/marker_set.h>
 #include <humsynth/synth/model/segment_frames.h>
 
 #include <optional>
@@ -34,11 +34,11 @@ struct SegmentFitOptions {
   double min_spread_m = 2e-3;
 };
 
-/// Fits every segment of `set` in every frame of `capture` (DESIGN.md "Segment frames"). Segments
-/// with fewer than 3 markers present in the file, or never tracked, are left out with a message;
-/// markers hidden at the reference frame are placed into the reference shape from the nearest
-/// frame where they and 3 others are visible. Throws InputError when no frame can serve as the
-/// reference or `reference_frame` is out of range or leaves a segment untracked.
+/// Fits every segment of `set` in every frame of `capture` (docs/file-formats.md, "Segment
+/// frames"). Segments with fewer than 3 markers present in the file, or never tracked, are left
+/// out with a message; markers hidden at the reference frame are placed into the reference shape
+/// from the nearest frame where they and 3 others are visible. Throws InputError when no frame can
+/// serve as the reference or `reference_frame` is out of range or leaves a segment untracked.
 SegmentFrames FitSegmentFrames(const MarkerCapture& capture, const MarkerSet& set,
                                const SegmentFitOptions& options = {});
 

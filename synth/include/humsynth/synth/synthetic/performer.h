@@ -9,8 +9,8 @@
 /// white noise, soft-tissue artefact (markers shifted in proportion to the angles of the joint
 /// above their segment) and gaps in runs make it a real capture's stand-in.
 
-#include <humsynth/synth/capture/marker_capture.h>
-#include <humsynth/synth/capture/marker_set.h>
+#include <humsynth/synth/model/marker_capture.h>
+#include <humsynth/synth/model/marker_set.h>
 #include <humsynth/synth/model/segment_frames.h>
 #include <humsynth/synth/model/skeleton.h>
 #include <humsynth/synth/model/trajectory.h>

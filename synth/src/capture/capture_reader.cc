@@ -1,21 +1,27 @@
-#include <humsynth/synth/capture/marker_capture.h>
+#include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/capture/c3d.h>
+#include <humsynth/synth/capture/capture_reader.h>
+#include <humsynth/synth/capture/trc.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
+#include <filesystem>
 
 namespace humsynth::synth {
 
-std::string_view MarkerLabel(std::string_view label) {
-  const std::size_t colon = label.rfind(':');
-  return colon == std::string_view::npos ? label : label.substr(colon + 1);
-}
-
-int MarkerCapture::MarkerIndex(std::string_view label) const {
-  for (std::size_t i = 0; i < labels.size(); ++i) {
-    if (types[i] == PointType::kMarker && MarkerLabel(labels[i]) == label) {
-      return static_cast<int>(i);
-    }
+MarkerCapture ReadMarkerCapture(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".c3d") {
+    MarkerCapture capture = ReadC3d(path);
+    MarkPlugInGaitModeledPoints(capture);
+    return capture;
   }
-  return -1;
+  if (extension == ".trc") return ReadTrc(path);
+  throw InputError(path + ": unknown capture format '" + extension +
+                   "' (humsynth reads .c3d and .trc markers, .bvh joints and .asf/.amc bones)");
 }
 
 void MarkPlugInGaitModeledPoints(MarkerCapture& capture) {

@@ -1,7 +1,8 @@
 #pragma once
 
 /// Marker trajectories as a capture file holds them: the common result of every marker reader
-/// (C3D, TRC) and the input of segment framing.
+/// (C3D, TRC, in capture/) and the input of segment framing. Plain data, so framing needs no
+/// reader.
 
 #include <Eigen/Core>
 #include <string>
@@ -53,13 +54,5 @@ struct MarkerCapture {
 
 /// `label` without a `Subject:` prefix (everything up to the last ':'), as marker sets name it.
 std::string_view MarkerLabel(std::string_view label);
-
-/// Marks Plug-in Gait's modelled points that no parameter lists (the segment origin and axis
-/// points `<L|R>?<segment><O|A|L|P>` such as PELO, LFEA, HEDP, and CentreOfMass*) as kModeled.
-void MarkPlugInGaitModeledPoints(MarkerCapture& capture);
-
-/// Reads a marker capture, choosing the reader by the file's extension (.c3d, .trc; any case).
-/// Throws InputError naming the file for unknown extensions and for malformed content.
-MarkerCapture ReadMarkerCapture(const std::string& path);
 
 }  // namespace humsynth::synth
