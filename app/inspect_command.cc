@@ -1,17 +1,13 @@
 #include "inspect_command.h"
 
+#include <humsynth/synth/base/input_error.h>
 #include <humsynth/synth/capture/asf_amc.h>
 #include <humsynth/synth/capture/bvh.h>
-#include <humsynth/synth/base/input_error.h>
 #include <humsynth/synth/capture/capture_reader.h>
-#include <humsynth/synth/capture/marker_set.h>
-#include <humsynth/synth/framing/segment_fit.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -40,12 +36,6 @@ const char* TypeName(synth::PointType type) {
       return "modeled";
   }
   return "marker";
-}
-
-std::string Extension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
 }
 
 // JSON keys must be unique; a repeated label is listed again as "label (2)", "label (3)", …
@@ -124,12 +114,13 @@ void InspectMarkers(const InspectOptions& options, std::ostream& out) {
   for (const std::string& note : c.notes) out << "  note: " << note << "\n";
   if (!options.segments) return;
 
-  const synth::MarkerSet set = synth::ChooseMarkerSet(options.markerset, c);
-  synth::SegmentFitOptions fit;
-  if (!options.up.empty()) fit.up = options.up[0];
-  const synth::SegmentFrames frames_fit = synth::FitSegmentFrames(c, set, fit);
+  synth::CaptureOptions fit;
+  fit.marker_set = options.markerset;
+  fit.up = options.up.empty() ? 0 : options.up[0];
+  const synth::Capture framed = synth::CaptureFromMarkers(c, fit);
+  const synth::SegmentFrames& frames_fit = framed.frames;
   std::snprintf(line, sizeof line, "  segments    marker set '%s', reference frame %d\n",
-                set.name.c_str(), frames_fit.reference_frame);
+                framed.marker_set->name.c_str(), frames_fit.reference_frame);
   out << line;
   for (const synth::SegmentTrack& track : frames_fit.segments) {
     double sum = 0.0;
@@ -180,8 +171,7 @@ void InspectBvh(const InspectOptions& options, std::ostream& out) {
   for (const std::string& note : m.notes) out << "  note: " << note << "\n";
 }
 
-void InspectAsfAmc(const InspectOptions& options, std::ostream& out) {
-  const bool amc = Extension(options.capture) == ".amc";
+void InspectAsfAmc(const InspectOptions& options, bool amc, std::ostream& out) {
   const std::string asf_path = amc ? synth::FindAsfFor(options.capture) : options.capture;
   const synth::AsfSkeleton skeleton = synth::ReadAsf(asf_path);
   const synth::AmcMotion motion =
@@ -221,13 +211,20 @@ void InspectAsfAmc(const InspectOptions& options, std::ostream& out) {
 }  // namespace
 
 void RunInspect(const InspectOptions& options, std::ostream& out) {
-  const std::string extension = Extension(options.capture);
-  if (extension == ".amc" || extension == ".asf") {
-    InspectAsfAmc(options, out);
-  } else if (extension == ".bvh") {
-    InspectBvh(options, out);
-  } else {
-    InspectMarkers(options, out);
+  switch (synth::CaptureFormatOf(options.capture)) {
+    case synth::CaptureFormat::kC3d:
+    case synth::CaptureFormat::kTrc:
+      InspectMarkers(options, out);
+      return;
+    case synth::CaptureFormat::kBvh:
+      InspectBvh(options, out);
+      return;
+    case synth::CaptureFormat::kAsf:
+      InspectAsfAmc(options, false, out);
+      return;
+    case synth::CaptureFormat::kAmc:
+      InspectAsfAmc(options, true, out);
+      return;
   }
 }
 

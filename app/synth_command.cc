@@ -2,19 +2,13 @@
 
 #include <humsynth/mjcf_export/scene_mjcf.h>
 #include <humsynth/synth/analysis/topology_comparison.h>
-#include <humsynth/synth/base/input_error.h>
-#include <humsynth/synth/capture/asf_amc.h>
-#include <humsynth/synth/capture/bvh.h>
 #include <humsynth/synth/capture/capture_reader.h>
-#include <humsynth/synth/capture/marker_set.h>
-#include <humsynth/synth/framing/segment_fit.h>
 #include <humsynth/synth/io/segments_csv.h>
 #include <humsynth/synth/io/skeleton_json.h>
 #include <humsynth/synth/io/topology_file.h>
 #include <humsynth/synth/io/trajectory_csv.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,12 +17,6 @@
 
 namespace humsynth::app {
 namespace {
-
-std::string Extension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
 
 // Each joint's uncertainty and the statements of what its motion could not determine.
 void LogObservability(const synth::Skeleton& skeleton, std::ostream& log) {
@@ -57,91 +45,40 @@ void LogObservability(const synth::Skeleton& skeleton, std::ostream& log) {
   }
 }
 
-std::string Format(const char* format, double value) {
-  char text[64];
-  std::snprintf(text, sizeof text, format, value);
-  return text;
-}
-
-// The marker file's own facts: what `humsynth inspect` says first.
-void AddMarkerFacts(const synth::MarkerCapture& capture, const synth::MarkerSet& set,
-                    CaptureFacts& facts) {
-  int markers = 0;
-  long long samples = 0;
-  long long missing = 0;
-  for (int p = 0; p < capture.PointCount(); ++p) {
-    if (capture.types[p] != synth::PointType::kMarker) continue;
-    ++markers;
-    for (int f = 0; f < capture.FrameCount(); ++f) {
-      ++samples;
-      if (!capture.Visible(f, p)) ++missing;
-    }
+// What ReadCapture learnt, as `synth` has always logged it: the readers' notes, the skeleton file
+// or marker set chosen, then the segment framing's messages.
+void LogCapture(const synth::Capture& capture, std::ostream& log) {
+  for (const std::string& note : capture.notes) log << "note: " << note << "\n";
+  if (!capture.skeleton_path.empty()) log << "skeleton: " << capture.skeleton_path << "\n";
+  if (capture.marker_set) log << "marker set: " << capture.marker_set->name << "\n";
+  for (const std::string& message : capture.frames.messages) {
+    log << "segments: " << message << "\n";
   }
-  facts.rows.emplace_back("format", capture.format);
-  facts.rows.emplace_back("markers", std::to_string(markers));
-  facts.rows.emplace_back("missing samples",
-                          Format("%.1f %%", samples ? 100.0 * missing / samples : 0.0));
-  facts.rows.emplace_back("file units", capture.units);
-  facts.rows.emplace_back("first frame number", std::to_string(capture.first_frame));
-  facts.rows.emplace_back("marker set", set.name);
 }
 
 }  // namespace
 
 synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostream& log,
                                        CaptureFacts* facts) {
-  synth::SegmentFrames frames;
-  CaptureFacts local_facts;
-  CaptureFacts& f = facts ? *facts : local_facts;
-  f.rows.emplace_back("file",
-                      options.display_path.empty() ? options.capture : options.display_path);
-  const std::string extension = Extension(options.capture);
-  if (extension == ".amc") {
-    const synth::AsfSkeleton skeleton = synth::ReadAsf(synth::FindAsfFor(options.capture));
-    const synth::AmcMotion motion = synth::ReadAmc(options.capture, skeleton);
-    for (const std::string& note : skeleton.notes) log << "note: " << note << "\n";
-    for (const std::string& note : motion.notes) log << "note: " << note << "\n";
-    log << "skeleton: " << skeleton.path << "\n";
-    f.rows.emplace_back("format", "ASF/AMC (bones taken as segment frames)");
-    f.rows.emplace_back("skeleton file", skeleton.path);
-    frames =
-        synth::SegmentFramesFromAsfAmc(skeleton, motion, options.up.empty() ? 'y' : options.up[0],
-                                       options.reference_frame.value_or(0));
-  } else if (extension == ".bvh") {
-    const synth::BvhMotion motion = synth::ReadBvh(options.capture);
-    for (const std::string& note : motion.notes) log << "note: " << note << "\n";
-    const synth::BvhMapping mapping =
-        options.bvh_map.empty() ? synth::CmuBvhMapping() : synth::ReadBvhMapping(options.bvh_map);
-    f.rows.emplace_back("format", "BVH (joints taken as segment frames)");
-    f.rows.emplace_back("BVH joints", std::to_string(motion.joints.size()));
-    const int reference = options.reference_frame.value_or(0);
-    if (reference < 0 || reference >= motion.frame_count) {
-      throw InputError(options.capture + ": --reference-frame " + std::to_string(reference) +
-                       " is outside the capture's frames 0.." +
-                       std::to_string(motion.frame_count - 1));
-    }
-    frames = synth::SegmentFramesFromBvh(motion, mapping, options.up.empty() ? 'y' : options.up[0],
-                                         reference);
-  } else {
-    const synth::MarkerCapture capture = synth::ReadMarkerCapture(options.capture);
-    for (const std::string& note : capture.notes) log << "note: " << note << "\n";
-    const synth::MarkerSet set = synth::ChooseMarkerSet(options.markerset, capture);
-    log << "marker set: " << set.name << "\n";
-    AddMarkerFacts(capture, set, f);
-    synth::SegmentFitOptions fit;
-    if (!options.up.empty()) fit.up = options.up[0];
-    fit.reference_frame = options.reference_frame;
-    frames = synth::FitSegmentFrames(capture, set, fit);
+  synth::CaptureOptions read;
+  read.marker_set = options.markerset;
+  read.up = options.up.empty() ? 0 : options.up[0];
+  read.bvh_map = options.bvh_map;
+  read.reference_frame = options.reference_frame;
+  synth::Capture capture;
+  try {
+    capture = synth::ReadCapture(options.capture, read);
+  } catch (const synth::CaptureError& e) {
+    LogCapture(e.so_far(), log);
+    throw;
   }
-  for (const std::string& message : frames.messages) log << "segments: " << message << "\n";
-  f.rows.emplace_back("frames", std::to_string(frames.frame_count));
-  f.rows.emplace_back("rate", Format("%.6g Hz", frames.rate_hz));
-  if (frames.rate_hz > 0) {
-    f.rows.emplace_back("duration", Format("%.2f s", frames.frame_count / frames.rate_hz));
+  LogCapture(capture, log);
+  if (facts) {
+    facts->rows.emplace_back("file",
+                             options.display_path.empty() ? options.capture : options.display_path);
+    facts->rows.insert(facts->rows.end(), capture.facts.begin(), capture.facts.end());
   }
-  f.rows.emplace_back("segments tracked", std::to_string(frames.segments.size()) + " of 15");
-  f.rows.emplace_back("reference frame", std::to_string(frames.reference_frame));
-  return frames;
+  return std::move(capture.frames);
 }
 
 SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log) {

@@ -28,8 +28,10 @@ struct CaptureFacts {
   std::vector<std::pair<std::string, std::string>> rows;
 };
 
-/// Segment frames of any capture humsynth reads: marker clusters fitted for C3D and TRC, joints
-/// taken directly for BVH. Messages go to `log`; the file's facts to `facts` when given.
+/// Segment frames of any capture humsynth reads (synth::ReadCapture): marker clusters fitted for
+/// C3D and TRC, joints or bones taken directly for BVH and ASF/AMC. The readers' notes and the
+/// framing's messages go to `log` (also when the capture turns out unusable, before the error);
+/// the file's facts to `facts` when given.
 synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostream& log,
                                        CaptureFacts* facts = nullptr);
 

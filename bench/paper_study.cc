@@ -16,7 +16,6 @@
 #include <humsynth/synth/synthesis/joint_estimate.h>
 #include <humsynth/synth/synthesis/joint_synthesis.h>
 #include <humsynth/synth/capture/capture_reader.h>
-#include <humsynth/synth/capture/marker_set.h>
 #include <humsynth/synth/synthetic/performer.h>
 #include <humsynth/synth/framing/segment_fit.h>
 #include <humsynth/synth/analysis/skeleton_comparison.h>
@@ -247,27 +246,31 @@ CaseResult RealCase(const std::string& name, const fs::path& path, int max_frame
   r.name = name;
   r.real = true;
   try {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
-    hs::SegmentFrames frames;
+    hs::Capture capture;
     std::ostringstream note;
-    if (ext == ".bvh") {
-      hs::BvhMotion motion = hs::ReadBvh(path.string());
-      note << "BVH, " << motion.frame_count << " frames @ " << motion.RateHz()
-           << " Hz, CMU joint map";
-      frames = hs::SegmentFramesFromBvh(motion, hs::CmuBvhMapping(), 'y', 0);
-      if (frames.frame_count > max_frames) note << " (not subsampled: BVH frames are cheap)";
+    if (hs::HoldsMarkers(hs::CaptureFormatOf(path.string()))) {
+      // A long capture is thinned before the fit, so the fit costs only the frames kept.
+      hs::MarkerCapture markers = hs::ReadMarkerCapture(path.string());
+      const int n = markers.FrameCount();
+      const double rate = markers.rate_hz;
+      const int k = SubsampleCapture(markers, max_frames);
+      capture = hs::CaptureFromMarkers(std::move(markers));
+      note << capture.markers->format << ", " << n << " frames @ " << rate << " Hz, marker set "
+           << capture.marker_set->name;
+      if (k > 1) {
+        note << ", every " << k << "th frame kept (" << capture.markers->FrameCount() << ")";
+      }
     } else {
-      hs::MarkerCapture capture = hs::ReadMarkerCapture(path.string());
-      const int n = capture.FrameCount();
-      const double rate = capture.rate_hz;
-      const hs::MarkerSet set = hs::ChooseMarkerSet("", capture);
-      const int k = SubsampleCapture(capture, max_frames);
-      note << capture.format << ", " << n << " frames @ " << rate << " Hz, marker set " << set.name;
-      if (k > 1) note << ", every " << k << "th frame kept (" << capture.FrameCount() << ")";
-      frames = hs::FitSegmentFrames(capture, set);
+      capture = hs::ReadCapture(path.string());
+      note << hs::CaptureFormatName(*capture.format) << ", " << capture.frames.frame_count
+           << " frames @ " << capture.frames.rate_hz << " Hz";
+      if (capture.format == hs::CaptureFormat::kBvh) note << ", CMU joint map";
+      if (capture.frames.frame_count > max_frames) {
+        note << " (not subsampled: " << hs::CaptureFormatName(*capture.format)
+             << " frames are cheap)";
+      }
     }
+    const hs::SegmentFrames& frames = capture.frames;
     note << ", " << frames.segments.size() << " segments tracked";
     CaseResult analysed = Analyse(name, true, frames, nullptr);
     analysed.note = note.str();

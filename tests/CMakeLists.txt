@@ -12,6 +12,7 @@ humsynth_add_test(synth_test
     synth/capture/asf_amc_test.cc
     synth/capture/bvh_test.cc
     synth/capture/c3d_test.cc
+    synth/capture/capture_reader_test.cc
     synth/capture/marker_set_test.cc
     synth/capture/trc_test.cc
     synth/framing/segment_fit_test.cc
