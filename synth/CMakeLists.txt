@@ -23,6 +23,7 @@ humsynth_add_library(synth
     src/capture/c3d_writer.cc
     src/capture/capture_reader.cc
     "${CMAKE_CURRENT_BINARY_DIR}/embedded_marker_sets.cc"
+    src/capture/length_unit.cc
     src/capture/marker_set.cc
     src/capture/trc.cc
     src/framing/segment_fit.cc

@@ -13,6 +13,7 @@ humsynth_add_test(synth_test
     synth/capture/bvh_test.cc
     synth/capture/c3d_test.cc
     synth/capture/capture_reader_test.cc
+    synth/capture/length_unit_test.cc
     synth/capture/marker_set_test.cc
     synth/capture/trc_test.cc
     synth/framing/segment_fit_test.cc

@@ -171,13 +171,13 @@ double MetresPerUnit(const std::string& units) {
   if (units == "mm") return 0.001;
   if (units == "cm") return 0.01;
   if (units == "m") return 1.0;
-  throw std::invalid_argument("C3D units must be mm, cm or m, got '" + units + "'");
+  throw std::invalid_argument("MetresPerUnit: '" + units + "' is no LengthUnitName");
 }
 
 }  // namespace
 
 std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& options) {
-  const double metres_per_unit = MetresPerUnit(options.units);
+  const double metres_per_unit = MetresPerUnit(std::string(LengthUnitName(options.units)));
   const std::size_t points = capture.labels.size();
   if (points == 0 && !capture.positions.empty()) {
     throw std::invalid_argument("C3D: positions without labels");
@@ -231,7 +231,7 @@ std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& optio
     w.Float(kPoint, "SCALE", options.float_storage ? -1.0f : static_cast<float>(scale));
     w.Float(kPoint, "RATE", static_cast<float>(capture.rate_hz));
     w.Int16s(kPoint, "DATA_START", {static_cast<std::uint16_t>(data_block)}, true);
-    w.Text(kPoint, "UNITS", options.units);
+    w.Text(kPoint, "UNITS", std::string(LengthUnitName(options.units)));
     for (std::size_t begin = 0, k = 1; begin < points || k == 1;
          begin += kMaxStringsPerParameter, ++k) {
       const std::size_t end = std::min(points, begin + kMaxStringsPerParameter);
@@ -312,7 +312,8 @@ std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& optio
           if (std::abs(v) > std::numeric_limits<float>::max() / 4) {
             throw std::invalid_argument("C3D frame " + std::to_string(f) + ", point '" +
                                         capture.labels[i] + "': " + std::to_string(v) + " " +
-                                        options.units + " does not fit a float");
+                                        std::string(LengthUnitName(options.units)) +
+                                        " does not fit a float");
           }
           e.F32(out, static_cast<float>(v));
         }
@@ -323,9 +324,9 @@ std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& optio
           if (q < -32768.0 || q > 32767.0) {
             throw std::invalid_argument(
                 "C3D frame " + std::to_string(f) + ", point '" + capture.labels[i] +
-                "': " + std::to_string(p[k] * units_per_metre) + " " + options.units +
-                " overflows int16 storage at scale " + std::to_string(scale) + " (at most " +
-                std::to_string(32767 * scale) + ")");
+                "': " + std::to_string(p[k] * units_per_metre) + " " +
+                std::string(LengthUnitName(options.units)) + " overflows int16 storage at scale " +
+                std::to_string(scale) + " (at most " + std::to_string(32767 * scale) + ")");
           }
           e.I16(out, static_cast<std::int16_t>(q));
         }

@@ -356,10 +356,7 @@ MarkerCapture ParseTrc(std::string_view text, const std::string& path) {
 }
 
 std::string EncodeTrc(const MarkerCapture& capture, const TrcWriteOptions& options) {
-  const double metres_per_unit = MetresPerUnit(options.units);
-  if (metres_per_unit == 0.0) {
-    throw InputError("TRC output: unknown units '" + options.units + "' (expected mm, cm or m)");
-  }
+  const double metres_per_unit = MetresPerUnit(LengthUnitName(options.units));
   if (!(capture.rate_hz > 0.0) || !std::isfinite(capture.rate_hz)) {
     throw InputError(capture.path + ": cannot write TRC with rate " +
                      FormatDouble(capture.rate_hz) + " Hz");
@@ -373,7 +370,7 @@ std::string EncodeTrc(const MarkerCapture& capture, const TrcWriteOptions& optio
     }
   }
   const int frames = capture.FrameCount();
-  const int decimals = DecimalsFor(options.units);
+  const int decimals = DecimalsFor(LengthUnitName(options.units));
   const double scale = 1.0 / metres_per_unit;
   std::string name = std::filesystem::path(capture.path).filename().string();
   if (name.empty() || name.find_first_of("\t\r\n") != std::string::npos) name = "humsynth.trc";
@@ -387,8 +384,8 @@ std::string EncodeTrc(const MarkerCapture& capture, const TrcWriteOptions& optio
       "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame"
       "\tOrigNumFrames\n";
   out += rate + "\t" + rate + "\t" + std::to_string(frames) + "\t" + std::to_string(markers) +
-         "\t" + options.units + "\t" + rate + "\t" + std::to_string(capture.first_frame) + "\t" +
-         std::to_string(frames) + "\n";
+         "\t" + std::string(LengthUnitName(options.units)) + "\t" + rate + "\t" +
+         std::to_string(capture.first_frame) + "\t" + std::to_string(frames) + "\n";
   out += "Frame#\tTime";
   for (const std::string& label : capture.labels) out += "\t" + label + "\t\t";
   out += "\n\t";

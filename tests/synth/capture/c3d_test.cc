@@ -185,7 +185,7 @@ TEST_P(C3dRoundTrip, KeepsCoordinatesLabelsMissingSamplesAndHeader) {
   C3dWriteOptions options;
   options.processor = processor;
   options.float_storage = float_storage;
-  options.units = units;
+  options.units = ParseLengthUnit(units, "units");
   // 0.1 mm a step in every unit, so the 3 m cube fits int16 (32767 x 0.1 mm = 3.28 m).
   const double metres_per_unit = units == "mm" ? 1e-3 : units == "cm" ? 1e-2 : 1.0;
   options.int16_scale = 1e-4 / metres_per_unit;
@@ -291,8 +291,8 @@ TEST(C3dWriter, RejectsValuesThatOverflowInt16) {
 TEST(C3dWriter, RejectsBadOptionsAndCaptures) {
   const MarkerCapture c = SyntheticCapture(4, 2);
   C3dWriteOptions options;
-  options.units = "in";
-  EXPECT_THROW(EncodeC3d(c, options), std::invalid_argument);
+  // Units are a LengthUnit: a word outside mm, cm and m is refused where it is read.
+  EXPECT_THROW(ParseLengthUnit("in", "units"), InputError);
   options = {};
   options.float_storage = false;
   options.int16_scale = 0.0;
@@ -490,7 +490,7 @@ TEST(C3dReader, TakesTheFirstUsedLabelsWhenLabelsHasMoreSlots) {
 
 TEST(C3dReader, AcceptsUpperCaseUnitsAndKeepsTheDeclaredUnit) {
   C3dWriteOptions options;
-  options.units = "cm";
+  options.units = LengthUnit::kCentimetre;
   const MarkerCapture in = SyntheticCapture(4, 2);
   std::string b = EncodeC3d(in, options);
   const std::size_t at = ParameterData(b, "UNITS");

@@ -71,7 +71,8 @@ TEST(TrcReader, EncodeParseRoundTripInEveryUnit) {
   const MarkerCapture original = SampleCapture();
   for (const std::string units : {"mm", "cm", "m"}) {
     SCOPED_TRACE(units);
-    const MarkerCapture read = ParseTrc(EncodeTrc(original, {units}), "/tmp/rt.trc");
+    const MarkerCapture read =
+        ParseTrc(EncodeTrc(original, {ParseLengthUnit(units, "units")}), "/tmp/rt.trc");
     EXPECT_EQ(read.format, "TRC");
     EXPECT_EQ(read.units, units);
     EXPECT_EQ(read.rate_hz, original.rate_hz);  // written in shortest round-trip form
@@ -108,7 +109,7 @@ TEST(TrcReader, WriteTrcThenReadTrcFromDisk) {
 }
 
 TEST(TrcReader, EncodedFileHasOpenSimLayout) {
-  const std::string text = EncodeTrc(SampleCapture(), {"mm"});
+  const std::string text = EncodeTrc(SampleCapture(), {LengthUnit::kMillimetre});
   EXPECT_EQ(text.rfind("PathFileType\t4\t(X/Y/Z)\tsample.trc\n", 0), 0u);
   EXPECT_THAT(text, HasSubstr("\n120\t120\t50\t4\tmm\t120\t7\t50\n"));
   EXPECT_THAT(text, HasSubstr("\nFrame#\tTime\tLASI\t\t\tRASI\t\t\tSubject:C7\t\t\tSTRN\t\t\n"));
@@ -119,7 +120,7 @@ TEST(TrcReader, EncodedFileHasOpenSimLayout) {
 
 TEST(TrcReader, EncodeRejectsBadOptionsAndCaptures) {
   MarkerCapture c = SampleCapture();
-  EXPECT_THROW(EncodeTrc(c, {"ft"}), InputError);
+  EXPECT_THROW(ParseLengthUnit("ft", "units"), InputError);  // units are a LengthUnit
   c.rate_hz = 0.0;
   EXPECT_THROW(EncodeTrc(c), InputError);
   c = SampleCapture();

@@ -4,6 +4,7 @@
 /// and float storage (the sign of POINT:SCALE), POINT:UNITS mm/cm/m (converted to metres here);
 /// residual < 0, exact (0,0,0) and NaN coordinates all mean missing; analog samples are skipped.
 
+#include <humsynth/synth/capture/length_unit.h>
 #include <humsynth/synth/model/marker_capture.h>
 
 #include <string>
@@ -32,8 +33,8 @@ enum class C3dProcessor { kIntel, kDec, kMips };
 struct C3dWriteOptions {
   C3dProcessor processor = C3dProcessor::kIntel;
   bool float_storage = true;  ///< false: int16 with POINT:SCALE = int16_scale
-  std::string units = "mm";   ///< "mm", "cm" or "m"
-  double int16_scale = 0.1;   ///< file units per int16 step, for int16 storage
+  LengthUnit units = LengthUnit::kMillimetre;
+  double int16_scale = 0.1;  ///< file units per int16 step, for int16 storage
 };
 
 /// The C3D bytes of `capture` (markers and their labels; missing samples written with
@@ -44,8 +45,8 @@ struct C3dWriteOptions {
 /// ACTUAL_END_FIELD as 32-bit frame numbers). The first frame is `capture.first_frame` (1 when
 /// outside 1..65535). Past 65535 frames the header's last frame saturates and POINT:FRAMES is a
 /// float. A visible sample that rounds to exactly (0, 0, 0) in int16 storage reads back missing.
-/// Also throws std::invalid_argument for units other than mm/cm/m, a scale or rate that is not
-/// positive and finite, or positions that are not frames x labels.
+/// Also throws std::invalid_argument for a scale or rate that is not positive and finite, or
+/// positions that are not frames x labels.
 std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& options = {});
 
 /// EncodeC3d written atomically to `path`.

@@ -2,6 +2,7 @@
 
 /// TRC marker files (OpenSim, MOTEK, Motion Analysis): tab-separated text with a 5-line header.
 
+#include <humsynth/synth/capture/length_unit.h>
 #include <humsynth/synth/model/marker_capture.h>
 
 #include <string>
@@ -24,13 +25,13 @@ MarkerCapture ReadTrc(const std::string& path);
 MarkerCapture ParseTrc(std::string_view text, const std::string& path);
 
 struct TrcWriteOptions {
-  std::string units = "mm";  ///< "mm", "cm" or "m"
+  LengthUnit units = LengthUnit::kMillimetre;
 };
 
 /// The TRC text of `capture`, missing samples as empty cells: tab-separated, OpenSim's layout
 /// (a blank line after the coordinate line), coordinates converted from metres to
 /// `options.units` with enough decimals to resolve 1e-9 m, times as frame / rate. Throws
-/// InputError for unknown units, a non-positive rate, no markers or labels holding tabs.
+/// InputError for a non-positive rate, no markers or labels holding tabs.
 std::string EncodeTrc(const MarkerCapture& capture, const TrcWriteOptions& options = {});
 
 /// EncodeTrc written atomically to `path`.
