@@ -2,7 +2,14 @@
 
 namespace humsynth::app {
 
-void AddSynthOptions(CLI::App& command, SynthOptions& synth, int& reference_frame) {
+void SynthCommandLine::ApplyTo(SynthOptions& synth) const {
+  if (reference_frame >= 0) synth.capture.reference_frame = reference_frame;
+  synth.joint.loss = synth::ParseRobustLoss(loss, "--loss");
+  synth.joint.solver = synth::ParseJointSolver(solver, "--solver");
+  synth.frame_selection = synth::ParseFrameSelection(frames_used, "--frames-used");
+}
+
+void AddSynthOptions(CLI::App& command, SynthOptions& synth, SynthCommandLine& line) {
   command.add_option("--markerset", synth.capture.markerset,
                      "plug-in-gait, cmu, another built-in name or a humsynth.markerset/1 file "
                      "(default: markerset.json beside the capture, else automatic)");
@@ -14,7 +21,7 @@ void AddSynthOptions(CLI::App& command, SynthOptions& synth, int& reference_fram
                   "for TRC and BVH)")
       ->check(CLI::IsMember({"x", "y", "z"}));
   command
-      .add_option("--reference-frame", reference_frame,
+      .add_option("--reference-frame", line.reference_frame,
                   "the reference configuration (default: the first frame in which every "
                   "segment is tracked)")
       ->check(CLI::NonNegativeNumber);
@@ -25,17 +32,17 @@ void AddSynthOptions(CLI::App& command, SynthOptions& synth, int& reference_fram
                   "weigh the translation part of the error by 1/L metres (0: the paper's "
                   "metric)")
       ->capture_default_str();
-  command.add_option("--loss", synth.joint.loss, "none, huber or cauchy")->capture_default_str();
+  command.add_option("--loss", line.loss, "none, huber or cauchy")->capture_default_str();
   command.add_option("--loss-scale", synth.joint.loss_scale, "where the robust loss starts")
       ->capture_default_str();
   command
-      .add_option("--solver", synth.joint.solver,
+      .add_option("--solver", line.solver,
                   "projected: the angles solved inside the cost (fast); blocks: the paper's "
                   "per-frame angle blocks, Schur-eliminated by Ceres (same optimum)")
       ->check(CLI::IsMember({"projected", "blocks"}))
       ->capture_default_str();
   command
-      .add_option("--frames-used", synth.frame_selection,
+      .add_option("--frames-used", line.frames_used,
                   "frames the structure is fitted to: all, even or informative "
                   "(with --max-frames)")
       ->capture_default_str();

@@ -112,11 +112,11 @@ int main(int argc, char** argv) {
   generate_cmd->add_option("-o,--output", generate_dir, "output folder")->required();
 
   humsynth::app::SynthOptions synth;
-  int reference_frame = -1;
+  humsynth::app::SynthCommandLine synth_line;
   CLI::App* synth_cmd = app.add_subcommand(
       "synth", "synthesize the skeleton and joint trajectories of a capture (the paper's method)");
   synth_cmd->add_option("capture", synth.capture.capture, "a .c3d, .trc or .bvh file")->required();
-  humsynth::app::AddSynthOptions(*synth_cmd, synth, reference_frame);
+  humsynth::app::AddSynthOptions(*synth_cmd, synth, synth_line);
   synth_cmd->add_option("-o,--output", synth.output, "output folder")->required();
 
   humsynth::app::ReplayCommandOptions replay;
@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
   humsynth::app::AddReplayOptions(*replay_cmd, replay);
 
   humsynth::app::RunOptions run;
-  int run_reference_frame = -1;
+  humsynth::app::SynthCommandLine run_line;
   bool run_quiet = false;
   CLI::App* run_cmd = app.add_subcommand(
       "run",
@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--quiet", run_quiet,
                     "no progress lines (none either when stderr is no "
                     "terminal)");
-  humsynth::app::AddSynthOptions(*run_cmd, run.synth, run_reference_frame);
+  humsynth::app::AddSynthOptions(*run_cmd, run.synth, run_line);
   humsynth::app::AddReplayOptions(*run_cmd, run.replay);
   run_cmd->footer(
       "writes skeleton.json, trajectory.csv, segments.csv, avatar.xml, scene.xml, tracking.csv, "
@@ -182,7 +182,7 @@ int main(int argc, char** argv) {
   humsynth::app::BatchOptions batch;
   humsynth::app::SynthOptions batch_synth;
   humsynth::app::ReplayCommandOptions batch_replay;
-  int batch_reference_frame = -1;
+  humsynth::app::SynthCommandLine batch_line;  // passed on to each run as typed
   bool batch_quiet = false;
   CLI::App* batch_cmd = app.add_subcommand(
       "batch",
@@ -208,7 +208,7 @@ int main(int argc, char** argv) {
                         "$SLURM_ARRAY_TASK_ID/N with --array=0-(N-1)");
   batch_cmd->add_flag("--quiet", batch_quiet, "no progress lines");
   const std::set<std::string> before_stage_options = OptionNames(*batch_cmd);
-  humsynth::app::AddSynthOptions(*batch_cmd, batch_synth, batch_reference_frame);
+  humsynth::app::AddSynthOptions(*batch_cmd, batch_synth, batch_line);
   humsynth::app::AddReplayOptions(*batch_cmd, batch_replay);
   std::set<std::string> stage_options;
   for (const std::string& name : OptionNames(*batch_cmd)) {
@@ -241,7 +241,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (synth_cmd->parsed()) {
-      if (reference_frame >= 0) synth.capture.reference_frame = reference_frame;
+      synth_line.ApplyTo(synth);
       humsynth::app::RunSynth(synth, std::cout, std::cerr);
       return 0;
     }
@@ -256,7 +256,7 @@ int main(int argc, char** argv) {
     }
     const bool terminal = isatty(STDERR_FILENO) != 0;
     if (run_cmd->parsed()) {
-      if (run_reference_frame >= 0) run.synth.capture.reference_frame = run_reference_frame;
+      run_line.ApplyTo(run.synth);
       run.progress = terminal && !run_quiet;
       humsynth::app::RunCapture(run, std::cout, std::cerr);
       return 0;

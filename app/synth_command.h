@@ -39,7 +39,7 @@ struct SynthOptions {
   CaptureOptions capture;
   std::string topology;  ///< topology file; empty: the paper's
   synth::JointSynthesisOptions joint;
-  std::string frame_selection = "all";
+  synth::FrameSelection frame_selection = synth::FrameSelection::kAll;
   int max_frames = 0;
   int repeats = 1;
   std::string output;

@@ -168,7 +168,7 @@ void BM_WholeSkeletonBlocks(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
   const hs::Performer& p = GetPerformer(frames);
   hs::SynthesisOptions options;
-  options.joint.solver = "blocks";
+  options.joint.solver = hs::JointSolver::kBlocks;
   for (auto _ : state) {
     const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
     const hs::SynthesisResult result = hs::SynthesizeSkeleton(segments, options);
@@ -217,7 +217,7 @@ void BM_WholeSkeletonInformative(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
   const hs::Performer& p = GetPerformer(frames);
   hs::SynthesisOptions options;
-  options.frame_selection = "informative";
+  options.frame_selection = hs::FrameSelection::kInformative;
   options.max_frames = kSubsample;
   for (auto _ : state) {
     const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
@@ -345,12 +345,12 @@ struct Variant {
   ceres::LinearSolverType linear_solver = ceres::DENSE_SCHUR;
   ceres::PreconditionerType preconditioner = ceres::JACOBI;
   int max_iterations = 100;
-  double tolerance = 1e-12;          // function and parameter tolerance (gradient: 1e-2 of it)
-  bool explicit_ordering = false;    // hand Ceres the Schur ordering instead of letting it search
-  bool fast_problem = false;         // no safety checks, no per-block cost-function ownership
-  int subsample = 0;                 // > 0: structure from this many samples, angles closed-form
-  bool via_library = false;          // SolveJoint itself (with `subsample`, on the subsample)
-  std::string solver = "projected";  // with via_library: JointSynthesisOptions::solver
+  double tolerance = 1e-12;        // function and parameter tolerance (gradient: 1e-2 of it)
+  bool explicit_ordering = false;  // hand Ceres the Schur ordering instead of letting it search
+  bool fast_problem = false;       // no safety checks, no per-block cost-function ownership
+  int subsample = 0;               // > 0: structure from this many samples, angles closed-form
+  bool via_library = false;        // SolveJoint itself (with `subsample`, on the subsample)
+  hs::JointSolver solver = hs::JointSolver::kProjected;  // with via_library: the options' solver
 };
 
 const std::vector<Variant>& Variants() {
@@ -361,7 +361,7 @@ const std::vector<Variant>& Variants() {
     v.push_back(library);
     Variant library_blocks{"SolveJoint --solver blocks (per-frame blocks, DENSE_SCHUR)"};
     library_blocks.via_library = true;
-    library_blocks.solver = "blocks";
+    library_blocks.solver = hs::JointSolver::kBlocks;
     v.push_back(library_blocks);
     v.push_back(Variant{"replica DENSE_SCHUR"});
     Variant iterative{"ITERATIVE_SCHUR + SCHUR_JACOBI"};

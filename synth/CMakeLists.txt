@@ -48,6 +48,7 @@ humsynth_add_library(synth
     src/synthesis/joint_observability.cc
     src/synthesis/joint_residual.cc
     src/synthesis/joint_synthesis.cc
+    src/synthesis/joint_synthesis_options.cc
     src/synthesis/projected_samples_cost.cc
     src/synthesis/reference_pose.cc
     src/synthesis/sample_block_cost.cc

@@ -31,6 +31,7 @@ humsynth_add_test(synth_test
     synth/synthesis/joint_estimate_test.cc
     synth/synthesis/joint_observability_test.cc
     synth/synthesis/joint_residual_test.cc
+    synth/synthesis/joint_synthesis_options_test.cc
     synth/synthesis/joint_synthesis_test.cc
     synth/synthesis/skeleton_synthesis_test.cc
     synth/synthetic/performer_test.cc

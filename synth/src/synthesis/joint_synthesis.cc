@@ -99,8 +99,12 @@ constexpr double kPredictedStep = 5e-4;
 constexpr double kNever = std::numeric_limits<double>::infinity();  // (predict, solve none)
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(const JointSynthesisOptions& options) {
-  if (options.loss == "huber") return std::make_unique<ceres::HuberLoss>(options.loss_scale);
-  if (options.loss == "cauchy") return std::make_unique<ceres::CauchyLoss>(options.loss_scale);
+  if (options.loss == RobustLoss::kHuber) {
+    return std::make_unique<ceres::HuberLoss>(options.loss_scale);
+  }
+  if (options.loss == RobustLoss::kCauchy) {
+    return std::make_unique<ceres::CauchyLoss>(options.loss_scale);
+  }
   return nullptr;
 }
 
@@ -424,14 +428,8 @@ void JointSynthesisOptions::Validate() const {
         "--translation-scale must be 0 (the paper's metric) or a length in metres, got " +
         std::to_string(translation_scale_m));
   }
-  if (loss != "none" && loss != "huber" && loss != "cauchy") {
-    throw InputError("--loss must be none, huber or cauchy, got '" + loss + "'");
-  }
   if (!(loss_scale > 0)) throw InputError("--loss-scale must be positive");
   if (max_iterations < 1) throw InputError("--max-iterations must be at least 1");
-  if (solver != "projected" && solver != "blocks") {
-    throw InputError("--solver must be projected or blocks, got '" + solver + "'");
-  }
 }
 
 JointErrors MeasureJointErrors(const Joint& joint, const std::vector<double>& angles,
@@ -509,7 +507,7 @@ JointSolution SolveJoint(const std::string& name, JointType type, const JointMot
     }
     Joint local = initial.joint;  // the starting model, about the local origin
     local.center -= o;
-    const bool projected = options.solver == "projected";
+    const bool projected = options.solver == JointSolver::kProjected;
     internal::ProjectedSamples projection;
     projection.fixed.type = type;
     projection.fixed.dual_weight = dual_weight;

@@ -11,8 +11,9 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "synthesis/internal/reference_pose.h"
+#include "base/internal/enum_words.h"
 #include "base/internal/text_format.h"
+#include "synthesis/internal/reference_pose.h"
 
 namespace humsynth::synth {
 namespace {
@@ -52,13 +53,13 @@ std::vector<std::size_t> SelectSamples(const JointMotion& motion, const Synthesi
   std::vector<std::size_t> all(n);
   for (std::size_t i = 0; i < n; ++i) all[i] = i;
   const std::size_t k = static_cast<std::size_t>(options.max_frames);
-  if (options.frame_selection == "all" || k == 0 || k >= n) return all;
+  if (options.frame_selection == FrameSelection::kAll || k == 0 || k >= n) return all;
   std::vector<std::size_t> chosen;
-  if (options.frame_selection == "even") {
+  if (options.frame_selection == FrameSelection::kEven) {
     for (std::size_t j = 0; j < k; ++j) chosen.push_back(j * (n - 1) / (k - 1 > 0 ? k - 1 : 1));
     return chosen;
   }
-  // "informative": farthest-point sampling in rotation, from the reference sample outwards.
+  // kInformative: farthest-point sampling in rotation, from the reference sample outwards.
   std::vector<double> distance(n, std::numeric_limits<double>::infinity());
   std::size_t next = 0;
   for (std::size_t j = 0; j < k; ++j) {
@@ -167,21 +168,30 @@ JointSolution FitJoint(const std::string& name, JointType type, const JointMotio
   return out;
 }
 
+constexpr internal::EnumWords<FrameSelection, 3> kFrameSelectionWords = {
+    {{FrameSelection::kAll, "all"},
+     {FrameSelection::kEven, "even"},
+     {FrameSelection::kInformative, "informative"}}};
+
 }  // namespace
+
+std::string_view FrameSelectionName(FrameSelection selection) {
+  return internal::WordOf(selection, kFrameSelectionWords);
+}
+
+FrameSelection ParseFrameSelection(std::string_view name, std::string_view where) {
+  return internal::ValueOf(name, where, kFrameSelectionWords);
+}
 
 void SynthesisOptions::Validate() const {
   joint.Validate();
-  if (frame_selection != "all" && frame_selection != "even" && frame_selection != "informative") {
-    throw InputError("--frames-used must be all, even or informative, got '" + frame_selection +
-                     "'");
-  }
-  if (max_frames < 0 || (frame_selection != "all" && max_frames > 0 && max_frames < 3)) {
+  if (max_frames < 0 ||
+      (frame_selection != FrameSelection::kAll && max_frames > 0 && max_frames < 3)) {
     throw InputError("--max-frames must be 0 (all) or at least 3, got " +
                      std::to_string(max_frames));
   }
   if (repeats < 1) throw InputError("--repeats must be at least 1, got " + std::to_string(repeats));
 }
-
 
 SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisOptions& options) {
   const auto start = std::chrono::steady_clock::now();

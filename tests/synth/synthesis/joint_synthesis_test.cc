@@ -141,11 +141,11 @@ TEST(SolveJoint, RobustLossKeepsBadFramesFromDraggingTheStructure) {
   };
   JointSynthesisOptions plain;
   JointSynthesisOptions robust;
-  robust.loss = "cauchy";
+  robust.loss = RobustLoss::kCauchy;
   robust.loss_scale = 0.003;
   const JointSolution dragged = SolveJoint(truth.name, truth.type, motion, start, plain);
   const JointSolution kept = SolveJoint(truth.name, truth.type, motion, start, robust);
-  robust.solver = "blocks";
+  robust.solver = JointSolver::kBlocks;
   const JointSolution kept_blocks = SolveJoint(truth.name, truth.type, motion, start, robust);
   ASSERT_TRUE(kept.report.converged) << kept.report.message;
   EXPECT_GT(axis_error(dragged), 0.05 * kDeg);  // the drag is there to be removed
@@ -177,7 +177,7 @@ TEST(SolveJoint, ProjectedAndBlockSolversReachOneOptimum) {
   const Performer p = GeneratePerformer(options);
   const SegmentFrames frames = FitSegmentFrames(p.markers, p.marker_set);
   JointSynthesisOptions blocks;
-  blocks.solver = "blocks";
+  blocks.solver = JointSolver::kBlocks;
   for (const SkeletonJoint& truth : p.truth.joints) {
     if (truth.type == JointType::kRigid) continue;
     SCOPED_TRACE(truth.name);

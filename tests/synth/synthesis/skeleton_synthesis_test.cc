@@ -259,12 +259,15 @@ TEST(SynthesizeSkeleton, FrameSelectionAndRepeatsStayExactOnExactData) {
   options.frames = 600;
   const Performer p = GeneratePerformer(options);
   struct Case {
-    const char* selection;
+    FrameSelection selection;
     int max_frames;
     int repeats;
   };
-  for (const Case c : {Case{"even", 60, 1}, Case{"informative", 40, 1}, Case{"all", 0, 3}}) {
-    SCOPED_TRACE(c.selection + std::string(" repeats ") + std::to_string(c.repeats));
+  for (const Case c :
+       {Case{FrameSelection::kEven, 60, 1}, Case{FrameSelection::kInformative, 40, 1},
+        Case{FrameSelection::kAll, 0, 3}}) {
+    SCOPED_TRACE(std::string(FrameSelectionName(c.selection)) + " repeats " +
+                 std::to_string(c.repeats));
     SynthesisOptions so;
     so.frame_selection = c.selection;
     so.max_frames = c.max_frames;
@@ -319,11 +322,27 @@ TEST(SolveJointAngles, ReproducesTheFitsOwnAngles) {
   }
 }
 
+TEST(FrameSelection, NamesParseBackAndAWrongWordGetsTheCommandLinesMessage) {
+  for (const FrameSelection selection :
+       {FrameSelection::kAll, FrameSelection::kEven, FrameSelection::kInformative}) {
+    EXPECT_EQ(ParseFrameSelection(FrameSelectionName(selection), "--frames-used"), selection);
+  }
+  EXPECT_EQ(FrameSelectionName(SynthesisOptions{}.frame_selection), "all");
+  EXPECT_EQ(FrameSelectionName(FrameSelection::kInformative), "informative");
+  try {
+    ParseFrameSelection("best", "--frames-used");
+    ADD_FAILURE() << "'best' was taken";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "--frames-used must be all, even or informative, got 'best'");
+  }
+}
+
 TEST(SynthesisOptions, AreValidated) {
   SynthesisOptions so;
-  so.frame_selection = "best";
-  EXPECT_THROW(so.Validate(), InputError);
-  so.frame_selection = "even";
+  // The frame selection is a FrameSelection: a word outside all, even and informative is refused
+  // where it is read.
+  EXPECT_THROW(ParseFrameSelection("best", "--frames-used"), InputError);
+  so.frame_selection = FrameSelection::kEven;
   so.max_frames = 2;
   EXPECT_THROW(so.Validate(), InputError);
   so.max_frames = 10;

@@ -9,9 +9,24 @@
 #include <humsynth/synth/model/skeleton.h>
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace humsynth::synth {
+
+/// A robust loss for the design equations' residuals (JointSynthesisOptions::loss).
+enum class RobustLoss { kNone, kHuber, kCauchy };
+/// How Ceres sees each frame's angles (JointSynthesisOptions::solver).
+enum class JointSolver { kProjected, kBlocks };
+
+/// "none", "huber", "cauchy": the words of --loss.
+std::string_view RobustLossName(RobustLoss loss);
+/// Inverse of RobustLossName; throws InputError naming `where` and the accepted words.
+RobustLoss ParseRobustLoss(std::string_view name, std::string_view where);
+/// "projected", "blocks": the words of --solver.
+std::string_view JointSolverName(JointSolver solver);
+/// Inverse of JointSolverName; throws InputError naming `where` and the accepted words.
+JointSolver ParseJointSolver(std::string_view name, std::string_view where);
 
 struct JointSynthesisOptions {
   /// 0 keeps the paper's metric: the 8 coefficients of J(θ) − X, unweighted. A length L > 0
@@ -22,9 +37,9 @@ struct JointSynthesisOptions {
   /// reference origins) instead of the world origin, so the metric does not depend on where the
   /// laboratory's origin is (the paper's metric is not bi-invariant).
   bool local_origin = true;
-  /// "none", "huber" or "cauchy": a robust loss so frames with skin artefact or bad fits don't
-  /// drag the structure; `loss_scale` is the residual norm where it starts to act.
-  std::string loss = "none";
+  /// None, Huber or Cauchy: a robust loss so frames with skin artefact or bad fits don't drag
+  /// the structure; `loss_scale` is the residual norm where it starts to act.
+  RobustLoss loss = RobustLoss::kNone;
   double loss_scale = 0.01;
   int max_iterations = 100;
   /// Fit X = J(θ)·K with a constant offset K of the child's captured frame. The captured frames
@@ -32,13 +47,13 @@ struct JointSynthesisOptions {
   /// error of every sample's X (E_p*·X·E_c); K absorbs the child's share, which would otherwise
   /// tilt the fitted axes by degrees on small clusters. false = the paper's model X = J(θ).
   bool child_offset = true;
-  /// How Ceres sees the angles. "blocks": the paper's shape, each frame's angles a parameter
+  /// How Ceres sees the angles. kBlocks: the paper's shape, each frame's angles a parameter
   /// block of their own, eliminated by the Schur complement, derivatives by automatic
-  /// differentiation. "projected" (variable projection): Ceres sees the structure alone; each
+  /// differentiation. kProjected (variable projection): Ceres sees the structure alone; each
   /// frame's angles are solved inside the cost function and their share of the Jacobian is
   /// projected out, which is the same elimination; derivatives in closed form. Both minimise the
-  /// same cost; "projected" takes a fraction of the time.
-  std::string solver = "projected";
+  /// same cost; kProjected takes a fraction of the time.
+  JointSolver solver = JointSolver::kProjected;
 
   /// Throws InputError naming the bad option.
   void Validate() const;

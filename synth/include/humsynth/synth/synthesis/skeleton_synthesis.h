@@ -12,18 +12,27 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace humsynth::synth {
 
+/// Which frames the structure is fitted to: all of them, `max_frames` evenly spaced, or
+/// `max_frames` chosen greedily to spread the joint's rotations as far apart as possible (so a
+/// long capture's quiet stretches cost nothing).
+enum class FrameSelection { kAll, kEven, kInformative };
+
+/// "all", "even", "informative": the words of --frames-used.
+std::string_view FrameSelectionName(FrameSelection selection);
+/// Inverse of FrameSelectionName; throws InputError naming `where` and the accepted words.
+FrameSelection ParseFrameSelection(std::string_view name, std::string_view where);
+
 struct SynthesisOptions {
   JointSynthesisOptions joint;
   Topology topology;
-  /// Which frames the structure is fitted to: "all" (default), "even" (max_frames evenly spaced)
-  /// or "informative" (max_frames chosen greedily to spread the joint's rotations as far apart as
-  /// possible, so a long capture's quiet stretches cost nothing). Angles of every frame follow
-  /// by inverse kinematics on the fitted structure.
-  std::string frame_selection = "all";
+  /// Which frames the structure is fitted to (default all). Angles of every frame follow by
+  /// inverse kinematics on the fitted structure.
+  FrameSelection frame_selection = FrameSelection::kAll;
   int max_frames = 0;
   /// The paper's repeated synthesis (end of Sect. IV-C): fit the structure on `repeats`
   /// interleaved subsets of the selected frames and average the solutions; the spread between
