@@ -82,17 +82,18 @@ BatchRow RowOf(const BatchCapture& capture, const fs::path& dir) {
     try {
       row.summary = ReadRunSummaryJson(run_json.string());
       row.has_summary = true;
-      row.status = row.summary.status;
-      if (row.status == "diverged") row.reason = "a replay diverged; see its report";
+      row.status =
+          row.summary.status == RunStatus::kDiverged ? BatchStatus::kDiverged : BatchStatus::kOk;
+      if (row.status == BatchStatus::kDiverged) row.reason = "a replay diverged; see its report";
     } catch (const InputError& e) {
-      row.status = "failed";
+      row.status = BatchStatus::kFailed;
       row.reason = e.what();
     }
   } else if (fs::exists(failed)) {
-    row.status = "failed";
+    row.status = BatchStatus::kFailed;
     row.reason = Trimmed(synth::ReadFileBytes(failed.string()));
   } else {
-    row.status = "pending";
+    row.status = BatchStatus::kPending;
     row.reason = "not run yet (another shard's, or interrupted)";
   }
   return row;

@@ -23,7 +23,7 @@ std::vector<std::string> Cells(const BatchRow& row, int decimals) {
   const bool s = row.has_summary;
   return {row.capture.path,
           row.capture.name,
-          row.status,
+          BatchStatusName(row.status),
           row.reason,
           s ? Fixed(1e3 * all.joint_pos_rms_m, decimals, "") : "",
           s ? Fixed(kDeg * all.joint_rot_rms_rad, decimals, "") : "",
@@ -35,6 +35,20 @@ std::vector<std::string> Cells(const BatchRow& row, int decimals) {
 }
 
 }  // namespace
+
+std::string BatchStatusName(BatchStatus status) {
+  switch (status) {
+    case BatchStatus::kOk:
+      return "ok";
+    case BatchStatus::kDiverged:
+      return "diverged";
+    case BatchStatus::kFailed:
+      return "failed";
+    case BatchStatus::kPending:
+      return "pending";
+  }
+  return "pending";
+}
 
 std::string BatchSummaryCsv(const std::vector<BatchRow>& rows) {
   std::string csv =
@@ -55,8 +69,8 @@ std::string BatchIndexHtml(const std::vector<BatchRow>& rows, const std::string&
   int pending = 0;
   for (const BatchRow& row : rows) {
     if (row.has_summary) ++ok;
-    if (row.status == "failed") ++failed;
-    if (row.status == "pending") ++pending;
+    if (row.status == BatchStatus::kFailed) ++failed;
+    if (row.status == BatchStatus::kPending) ++pending;
   }
   page.AddParagraph(std::to_string(rows.size()) + " captures: " + std::to_string(ok) +
                     " with a report, " + std::to_string(failed) + " failed, " +

@@ -10,12 +10,17 @@
 
 namespace humsynth::app {
 
+/// Where one capture of a batch stands: ok, diverged (folder complete, a replay blew up), failed
+/// (no folder; see the reason) or pending (not run yet, e.g. another shard's).
+enum class BatchStatus { kOk, kDiverged, kFailed, kPending };
+
+/// "ok", "diverged", "failed", "pending": the words of summary.csv's status column.
+std::string BatchStatusName(BatchStatus status);
+
 /// One capture's line: its run's summary when its folder is complete.
 struct BatchRow {
   BatchCapture capture;
-  /// ok, diverged (folder complete, a replay blew up), failed (no folder; see reason) or pending
-  /// (not run yet, e.g. another shard's).
-  std::string status;
+  BatchStatus status = BatchStatus::kPending;
   std::string reason;  ///< why it failed or what it is waiting for; empty when ok
   bool has_summary = false;
   RunSummary summary;

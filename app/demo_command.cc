@@ -31,7 +31,7 @@ RunSummary RunDemo(const DemoOptions& options, std::ostream& out, std::ostream& 
   }
   out << said << RunSummaryTable(summary);
   PrintWhereToLook(staging.target().string(), out);
-  if (summary.status == "diverged") {
+  if (summary.status == RunStatus::kDiverged) {
     throw std::runtime_error("the demo's replay diverged: see " + staging.target().string() +
                              "/report.html");
   }

@@ -139,7 +139,7 @@ RunSummary RunCapture(const RunOptions& options, std::ostream& out, std::ostream
   staging.Commit();
   out << RunSummaryTable(summary);
   PrintWhereToLook(staging.target().string(), out);
-  if (summary.status == "diverged") {
+  if (summary.status == RunStatus::kDiverged) {
     throw std::runtime_error("a replay diverged: " + staging.target().string() +
                              "/report.html and tracking.json say where; try --timestep 0.001 or "
                              "--feed-forward velocity");

@@ -56,7 +56,7 @@ void AddSummary(const RunReportInput& in, report::HtmlPage& page) {
   page.AddTable({"chain", "joints", "joint pos mm", "joint rot °", "kinematic mm", "kinematic °",
                  "dynamic mm", "dynamic °", "solve s"},
                 rows);
-  page.AddParagraph("status: " + in.summary->status + "; the whole run took " +
+  page.AddParagraph("status: " + RunStatusName(in.summary->status) + "; the whole run took " +
                     Fixed(in.summary->seconds, 1) + " s.");
 }
 

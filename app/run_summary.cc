@@ -69,6 +69,16 @@ ChainSummary ChainFromJson(const std::string& name, const nlohmann::json& j) {
 
 }  // namespace
 
+std::string RunStatusName(RunStatus status) {
+  return status == RunStatus::kDiverged ? "diverged" : "ok";
+}
+
+RunStatus ParseRunStatus(const std::string& name, const std::string& where) {
+  if (name == "ok") return RunStatus::kOk;
+  if (name == "diverged") return RunStatus::kDiverged;
+  throw InputError(where + " must be ok or diverged, got '" + name + "'");
+}
+
 RunSummary SummarizeRun(const std::string& capture, const synth::Skeleton& skeleton,
                         const std::vector<sim::ReplayRun>& runs, double seconds) {
   RunSummary summary;
@@ -90,7 +100,7 @@ RunSummary SummarizeRun(const std::string& capture, const synth::Skeleton& skele
     }
   }
   for (const sim::ReplayRun& run : runs) {
-    if (run.divergence.diverged) summary.status = "diverged";
+    if (run.divergence.diverged) summary.status = RunStatus::kDiverged;
     const bool dynamic = run.mode == sim::ReplayMode::kDynamic;
     Pool pos_all, rot_all;
     for (const auto& [name, s] : run.chains) {
@@ -130,7 +140,7 @@ std::string RunSummaryTable(const RunSummary& summary) {
   std::snprintf(line, sizeof line,
                 "joint: the chain's worst joint, rms over frames; kin/dyn: replay tracking rms "
                 "over the chain's sites; %s in %.1f s\n",
-                summary.status.c_str(), summary.seconds);
+                RunStatusName(summary.status).c_str(), summary.seconds);
   text += line;
   return text;
 }
@@ -139,7 +149,7 @@ std::string RunSummaryJson(const RunSummary& summary) {
   nlohmann::json j;
   j["format"] = "humsynth.run/1";
   j["capture"] = summary.capture;
-  j["status"] = summary.status;
+  j["status"] = RunStatusName(summary.status);
   j["seconds"] = Number(summary.seconds);
   j["chains"] = nlohmann::json::object();
   for (const ChainSummary& c : summary.chains) j["chains"][c.chain] = ChainJson(c);
@@ -159,7 +169,7 @@ RunSummary ReadRunSummaryJson(const std::string& path) {
   }
   RunSummary summary;
   summary.capture = j.value("capture", "");
-  summary.status = j.value("status", "");
+  summary.status = ParseRunStatus(j.value("status", ""), path + ": \"status\"");
   summary.seconds = ReadNumber(j, "seconds");
   if (j.contains("chains") && j["chains"].is_object()) {
     for (const auto& [name, c] : j["chains"].items()) {

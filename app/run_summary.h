@@ -27,10 +27,18 @@ struct ChainSummary {
   double dynamic_rot_rms_rad = kUnmeasured;
 };
 
+/// How a run ended: kDiverged when a replay blew up (the report says where).
+enum class RunStatus { kOk, kDiverged };
+
+/// "ok", "diverged": the words of run.json's "status".
+std::string RunStatusName(RunStatus status);
+/// Inverse of RunStatusName; throws InputError naming `where` and the accepted words.
+RunStatus ParseRunStatus(const std::string& name, const std::string& where);
+
 struct RunSummary {
   std::string capture;
-  std::string status = "ok";  ///< "ok" or "diverged" (a replay blew up; the report says where)
-  double seconds = 0.0;       ///< the whole run, wall time
+  RunStatus status = RunStatus::kOk;
+  double seconds = 0.0;              ///< the whole run, wall time
   std::vector<ChainSummary> chains;  ///< those with a joint or a tracked site, in ChainOrder()
   ChainSummary overall;              ///< chain "all": worst joint, tracking pooled over chains
 };

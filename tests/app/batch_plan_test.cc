@@ -68,7 +68,7 @@ TEST(BatchShard, CountsFromZeroAndRefusesTheRest) {
 TEST(RunSummary, JsonRoundTripsWithUnmeasuredValuesAsNull) {
   RunSummary summary;
   summary.capture = "walk.c3d";
-  summary.status = "diverged";
+  summary.status = RunStatus::kDiverged;
   summary.seconds = 1.25;
   ChainSummary arm;
   arm.chain = "arm_l";
@@ -84,7 +84,8 @@ TEST(RunSummary, JsonRoundTripsWithUnmeasuredValuesAsNull) {
   synth::WriteFileAtomically(path, json);
   const RunSummary back = ReadRunSummaryJson(path);
   EXPECT_EQ(back.capture, "walk.c3d");
-  EXPECT_EQ(back.status, "diverged");
+  EXPECT_EQ(back.status, RunStatus::kDiverged);
+  EXPECT_THAT(json, HasSubstr("\"status\": \"diverged\""));
   ASSERT_EQ(back.chains.size(), 1u);
   EXPECT_EQ(back.chains[0].joints, 3);
   EXPECT_DOUBLE_EQ(back.chains[0].joint_pos_rms_m, 0.004);  // JSON keeps 17 digits
@@ -93,10 +94,26 @@ TEST(RunSummary, JsonRoundTripsWithUnmeasuredValuesAsNull) {
   EXPECT_THROW(ReadRunSummaryJson(path), InputError);
 }
 
+TEST(RunSummary, StatusWordsParseBackAndAnotherWordIsBadInput) {
+  for (const RunStatus status : {RunStatus::kOk, RunStatus::kDiverged}) {
+    EXPECT_EQ(ParseRunStatus(RunStatusName(status), "status"), status);
+  }
+  EXPECT_EQ(RunStatusName(RunStatus::kOk), "ok");
+  EXPECT_EQ(RunStatusName(RunSummary{}.status), "ok");
+  const std::string path = ::testing::TempDir() + "/run_summary_status_test.json";
+  synth::WriteFileAtomically(path, "{\"format\": \"humsynth.run/1\", \"status\": \"exploded\"}");
+  try {
+    ReadRunSummaryJson(path);
+    ADD_FAILURE() << "status 'exploded' was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": \"status\" must be ok or diverged, got 'exploded'");
+  }
+}
+
 TEST(BatchIndex, CsvQuotesReasonsAndLeavesUnmeasuredCellsEmpty) {
   BatchRow failed;
   failed.capture = {"x/bad.c3d", "", "", "bad"};
-  failed.status = "failed";
+  failed.status = BatchStatus::kFailed;
   failed.reason = "x/bad.c3d: byte 3: \"not\" a C3D, sorry";
   const std::string csv = BatchSummaryCsv({failed});
   EXPECT_THAT(csv, HasSubstr("x/bad.c3d,bad,failed,\"x/bad.c3d: byte 3: \"\"not\"\" a C3D, "

@@ -124,7 +124,7 @@ TEST_F(RunReportTest, RunIntoFolderWritesEveryFileOfTheRun) {
   options.replay.mode = "kinematic";
   std::ostringstream err;
   const RunSummary summary = RunIntoFolder(options, folder, err);
-  EXPECT_EQ(summary.status, "ok");
+  EXPECT_EQ(summary.status, RunStatus::kOk);
   EXPECT_EQ(summary.chains.size(), 5u);
   for (const char* file : {"skeleton.json", "avatar.xml", "scene.xml", "tracking.json",
                            "report.html", "run.json", "run.log"}) {
