@@ -347,12 +347,12 @@ int BvhMotion::JointIndex(std::string_view name) const {
 
 DualQuaterniond BvhMotion::JointPose(int frame, int joint) const {
   if (frame < 0 || frame >= frame_count) {
-    throw std::out_of_range(path + ": frame " + std::to_string(frame) + " is outside 0.." +
-                            std::to_string(frame_count - 1));
+    throw std::invalid_argument(path + ": frame " + std::to_string(frame) + " is outside 0.." +
+                                std::to_string(frame_count - 1));
   }
   if (joint < 0 || joint >= static_cast<int>(joints.size())) {
-    throw std::out_of_range(path + ": joint " + std::to_string(joint) + " is outside 0.." +
-                            std::to_string(joints.size()) + "-1");
+    throw std::invalid_argument(path + ": joint " + std::to_string(joint) + " is outside 0.." +
+                                std::to_string(joints.size()) + "-1");
   }
   // T = T_world_parent · T_parent_joint, walked from the joint up to its root.
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();

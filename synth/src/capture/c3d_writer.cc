@@ -3,6 +3,7 @@
 // file's unit here. The reader (c3d_reader.cc) reads back everything written.
 
 #include <humsynth/synth/base/atomic_file.h>
+#include <humsynth/synth/base/input_error.h>
 #include <humsynth/synth/capture/c3d.h>
 
 #include <algorithm>
@@ -139,7 +140,7 @@ class ParameterWriter {
   void Begin(int id, const std::string& name) {
     if (next_at_ != std::string::npos) {
       const std::size_t offset = out_.size() - next_at_;
-      if (offset > 32767) throw std::invalid_argument("C3D parameter " + name + " is too large");
+      if (offset > 32767) throw InputError("C3D parameter " + name + " is too large");
       std::string word;
       e_.U16(word, static_cast<std::uint16_t>(offset));
       out_.replace(next_at_, 2, word);
@@ -180,36 +181,36 @@ std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& optio
   const double metres_per_unit = MetresPerUnit(std::string(LengthUnitName(options.units)));
   const std::size_t points = capture.labels.size();
   if (points == 0 && !capture.positions.empty()) {
-    throw std::invalid_argument("C3D: positions without labels");
+    throw InputError("C3D: positions without labels");
   }
   if (points > 65535) {
-    throw std::invalid_argument("C3D holds at most 65535 points, got " + std::to_string(points));
+    throw InputError("C3D holds at most 65535 points, got " + std::to_string(points));
   }
   if (points > 0 && capture.positions.size() % points != 0) {
-    throw std::invalid_argument("C3D: " + std::to_string(capture.positions.size()) +
-                                " positions is not a whole number of frames of " +
-                                std::to_string(points) + " points");
+    throw InputError("C3D: " + std::to_string(capture.positions.size()) +
+                     " positions is not a whole number of frames of " + std::to_string(points) +
+                     " points");
   }
   const std::size_t frames = points == 0 ? 0 : capture.positions.size() / points;
   if (frames > std::numeric_limits<std::uint32_t>::max() - 65536u) {
-    throw std::invalid_argument("C3D: too many frames (" + std::to_string(frames) + ")");
+    throw InputError("C3D: too many frames (" + std::to_string(frames) + ")");
   }
   if (!(std::isfinite(capture.rate_hz) && capture.rate_hz > 0.0 &&
         capture.rate_hz <= std::numeric_limits<float>::max())) {
-    throw std::invalid_argument("C3D: the frame rate must be positive and finite, got " +
-                                std::to_string(capture.rate_hz));
+    throw InputError("C3D: the frame rate must be positive and finite, got " +
+                     std::to_string(capture.rate_hz));
   }
   for (const std::string& label : capture.labels) {
     if (label.size() > 255) {
-      throw std::invalid_argument("C3D labels are at most 255 characters: '" + label + "'");
+      throw InputError("C3D labels are at most 255 characters: '" + label + "'");
     }
   }
   // The scale the file will hold (float32); quantising with it makes int16 x scale the nearest
   // representable value of what the reader reconstructs.
   const double scale = static_cast<float>(options.int16_scale);
   if (!options.float_storage && !(std::isfinite(scale) && scale > 0.0)) {
-    throw std::invalid_argument("C3D int16 scale must be positive and finite, got " +
-                                std::to_string(options.int16_scale));
+    throw InputError("C3D int16 scale must be positive and finite, got " +
+                     std::to_string(options.int16_scale));
   }
   const std::uint32_t first = capture.first_frame >= 1 && capture.first_frame <= 65535
                                   ? static_cast<std::uint32_t>(capture.first_frame)
@@ -273,9 +274,9 @@ std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& optio
   };
   std::string section = parameters(2);
   const std::size_t param_blocks = section.size() / kBlock;
-  if (param_blocks > 255) throw std::invalid_argument("C3D parameter section too large");
+  if (param_blocks > 255) throw InputError("C3D parameter section too large");
   const std::size_t data_block = 2 + param_blocks;
-  if (data_block > 65535) throw std::invalid_argument("C3D parameter section too large");
+  if (data_block > 65535) throw InputError("C3D parameter section too large");
   section = parameters(data_block);
   section[0] = 1;
   section[1] = 0x50;
@@ -310,10 +311,9 @@ std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& optio
         for (int k = 0; k < 3; ++k) {
           const double v = missing ? 0.0 : p[k] * units_per_metre;
           if (std::abs(v) > std::numeric_limits<float>::max() / 4) {
-            throw std::invalid_argument("C3D frame " + std::to_string(f) + ", point '" +
-                                        capture.labels[i] + "': " + std::to_string(v) + " " +
-                                        std::string(LengthUnitName(options.units)) +
-                                        " does not fit a float");
+            throw InputError("C3D frame " + std::to_string(f) + ", point '" + capture.labels[i] +
+                             "': " + std::to_string(v) + " " +
+                             std::string(LengthUnitName(options.units)) + " does not fit a float");
           }
           e.F32(out, static_cast<float>(v));
         }
@@ -322,11 +322,11 @@ std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& optio
         for (int k = 0; k < 3; ++k) {
           const double q = missing ? 0.0 : std::round(p[k] * units_per_metre / scale);
           if (q < -32768.0 || q > 32767.0) {
-            throw std::invalid_argument(
-                "C3D frame " + std::to_string(f) + ", point '" + capture.labels[i] +
-                "': " + std::to_string(p[k] * units_per_metre) + " " +
-                std::string(LengthUnitName(options.units)) + " overflows int16 storage at scale " +
-                std::to_string(scale) + " (at most " + std::to_string(32767 * scale) + ")");
+            throw InputError("C3D frame " + std::to_string(f) + ", point '" + capture.labels[i] +
+                             "': " + std::to_string(p[k] * units_per_metre) + " " +
+                             std::string(LengthUnitName(options.units)) +
+                             " overflows int16 storage at scale " + std::to_string(scale) +
+                             " (at most " + std::to_string(32767 * scale) + ")");
           }
           e.I16(out, static_cast<std::int16_t>(q));
         }

@@ -128,7 +128,10 @@ void AppendFixed(std::string& out, double value, int decimals) {
   char buffer[64];
   const auto [end, ec] =
       std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::fixed, decimals);
-  if (ec != std::errc()) throw std::runtime_error("TRC: cannot format a coordinate");
+  if (ec != std::errc()) {
+    throw InputError("TRC output: the coordinate " + std::to_string(value) +
+                     " is too large to write");
+  }
   out.append(buffer, end);
 }
 

@@ -109,8 +109,8 @@ TEST(BvhReader, HandWrittenArmMatchesIndependentGeometry) {
   EXPECT_NEAR((m.JointPose(1, 2).translation() - m.JointPose(1, 1).translation()).norm(), 0.25,
               1e-15);
 
-  EXPECT_THROW(m.JointPose(2, 0), std::out_of_range);
-  EXPECT_THROW(m.JointPose(0, 3), std::out_of_range);
+  EXPECT_THROW(m.JointPose(2, 0), std::invalid_argument);
+  EXPECT_THROW(m.JointPose(0, 3), std::invalid_argument);
 }
 
 TEST(BvhReader, ChannelsComposeInListedOrderIncludingPositions) {

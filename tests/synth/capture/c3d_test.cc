@@ -281,11 +281,11 @@ TEST(C3dWriter, RejectsValuesThatOverflowInt16) {
   options.float_storage = false;
   options.int16_scale = 0.1;  // mm: at most 3276.7 mm
   c.position(2, 1) = Eigen::Vector3d(0.1, 3.3, 0.0);
-  EXPECT_THROW(EncodeC3d(c, options), std::invalid_argument);
+  EXPECT_THROW(EncodeC3d(c, options), InputError);
   c.position(2, 1) = Eigen::Vector3d(0.1, 3.2, 0.0);
   EXPECT_NO_THROW(EncodeC3d(c, options));
   c.position(2, 1) = Eigen::Vector3d(-3.3, 0.0, 0.0);
-  EXPECT_THROW(EncodeC3d(c, options), std::invalid_argument);
+  EXPECT_THROW(EncodeC3d(c, options), InputError);
 }
 
 TEST(C3dWriter, RejectsBadOptionsAndCaptures) {
@@ -296,13 +296,13 @@ TEST(C3dWriter, RejectsBadOptionsAndCaptures) {
   options = {};
   options.float_storage = false;
   options.int16_scale = 0.0;
-  EXPECT_THROW(EncodeC3d(c, options), std::invalid_argument);
+  EXPECT_THROW(EncodeC3d(c, options), InputError);
   MarkerCapture bad = c;
   bad.rate_hz = 0.0;
-  EXPECT_THROW(EncodeC3d(bad), std::invalid_argument);
+  EXPECT_THROW(EncodeC3d(bad), InputError);
   bad = c;
   bad.positions.pop_back();
-  EXPECT_THROW(EncodeC3d(bad), std::invalid_argument);
+  EXPECT_THROW(EncodeC3d(bad), InputError);
 }
 
 TEST(C3dWriter, WritesMoreThan65535Frames) {

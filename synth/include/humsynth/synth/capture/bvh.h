@@ -38,7 +38,8 @@ struct BvhMotion {
   double RateHz() const { return 1.0 / frame_time_s; }
   /// Index of the joint named `name`, or −1.
   int JointIndex(std::string_view name) const;
-  /// world ← joint at `frame`, metres, in the file's axes.
+  /// world ← joint at `frame`, metres, in the file's axes. Throws std::invalid_argument for a
+  /// frame or joint index outside the motion (a caller's mistake: indices come from code).
   DualQuaterniond JointPose(int frame, int joint) const;
 };
 

@@ -38,15 +38,17 @@ struct C3dWriteOptions {
 };
 
 /// The C3D bytes of `capture` (markers and their labels; missing samples written with
-/// residual −1). Throws std::invalid_argument when a coordinate does not fit int16 storage.
+/// residual −1). Throws InputError naming the frame and point when a coordinate does not fit the
+/// storage.
 ///
 /// Writes POINT (USED, FRAMES, SCALE, RATE, DATA_START, UNITS, LABELS[2..], DESCRIPTIONS[2..],
 /// and ANGLES/FORCES/... for non-marker `types`), ANALOG (USED 0) and TRIAL (ACTUAL_START_FIELD,
 /// ACTUAL_END_FIELD as 32-bit frame numbers). The first frame is `capture.first_frame` (1 when
 /// outside 1..65535). Past 65535 frames the header's last frame saturates and POINT:FRAMES is a
 /// float. A visible sample that rounds to exactly (0, 0, 0) in int16 storage reads back missing.
-/// Also throws std::invalid_argument for a scale or rate that is not positive and finite, or
-/// positions that are not frames x labels.
+/// Also throws InputError for a scale or rate that is not positive and finite, positions that are
+/// not frames x labels, more than 65535 points, labels over 255 characters, or parameters too
+/// large for the format.
 std::string EncodeC3d(const MarkerCapture& capture, const C3dWriteOptions& options = {});
 
 /// EncodeC3d written atomically to `path`.

@@ -31,7 +31,8 @@ struct TrcWriteOptions {
 /// The TRC text of `capture`, missing samples as empty cells: tab-separated, OpenSim's layout
 /// (a blank line after the coordinate line), coordinates converted from metres to
 /// `options.units` with enough decimals to resolve 1e-9 m, times as frame / rate. Throws
-/// InputError for a non-positive rate, no markers or labels holding tabs.
+/// InputError for a non-positive rate, no markers, labels holding tabs, or a coordinate too large
+/// to write.
 std::string EncodeTrc(const MarkerCapture& capture, const TrcWriteOptions& options = {});
 
 /// EncodeTrc written atomically to `path`.
