@@ -15,8 +15,8 @@ struct InspectOptions {
   std::string up;         ///< --up x|y|z; empty: the format's convention
 };
 
-/// `humsynth inspect CAPTURE [--json] [--frame K]`: what the file holds (DESIGN.md). Throws
-/// InputError for unreadable files or a frame outside the capture.
+/// `humsynth inspect CAPTURE [--json] [--frame K]`: what the file holds (docs/file-formats.md).
+/// Throws InputError for unreadable files or a frame outside the capture.
 void RunInspect(const InspectOptions& options, std::ostream& out);
 
 }  // namespace humsynth::app

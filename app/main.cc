@@ -77,7 +77,7 @@ struct GenerateCommand {
 
 struct SynthCommand {
   humsynth::app::SynthOptions options;
-  int reference_frame = -1;
+  humsynth::app::SynthCommandLine line;
   CLI::App* command = nullptr;
 };
 
@@ -88,7 +88,7 @@ struct ReplayCommand {
 
 struct RunCommand {
   humsynth::app::RunOptions options;
-  int reference_frame = -1;
+  humsynth::app::SynthCommandLine line;
   bool quiet = false;
   CLI::App* command = nullptr;
 };
@@ -104,7 +104,7 @@ struct BatchCommand {
   humsynth::app::BatchOptions options;
   humsynth::app::SynthOptions synth;
   humsynth::app::ReplayCommandOptions replay;
-  int reference_frame = -1;
+  humsynth::app::SynthCommandLine line;  // passed on to each run as typed
   bool quiet = false;
   std::set<std::string> stage_options;  // what every child `run` is given as the batch was
   CLI::App* command = nullptr;
@@ -169,7 +169,7 @@ void AddSynth(CLI::App& app, SynthCommand& c) {
   CLI::App* synth_cmd = c.command = app.add_subcommand(
       "synth", "synthesize the skeleton and joint trajectories of a capture (the paper's method)");
   synth_cmd->add_option("capture", synth.capture.capture, "a .c3d, .trc or .bvh file")->required();
-  humsynth::app::AddSynthOptions(*synth_cmd, synth, c.reference_frame);
+  humsynth::app::AddSynthOptions(*synth_cmd, synth, c.line);
   synth_cmd->add_option("-o,--output", synth.output, "output folder")->required();
 }
 
@@ -203,7 +203,7 @@ void AddRun(CLI::App& app, RunCommand& c) {
   run_cmd->add_flag("--quiet", c.quiet,
                     "no progress lines (none either when stderr is no "
                     "terminal)");
-  humsynth::app::AddSynthOptions(*run_cmd, run.synth, c.reference_frame);
+  humsynth::app::AddSynthOptions(*run_cmd, run.synth, c.line);
   humsynth::app::AddReplayOptions(*run_cmd, run.replay);
   run_cmd->footer(
       "writes skeleton.json, trajectory.csv, segments.csv, avatar.xml, scene.xml, tracking.csv, "
@@ -261,7 +261,7 @@ void AddBatch(CLI::App& app, BatchCommand& c) {
                         "$SLURM_ARRAY_TASK_ID/N with --array=0-(N-1)");
   batch_cmd->add_flag("--quiet", c.quiet, "no progress lines");
   const std::set<std::string> before_stage_options = OptionNames(*batch_cmd);
-  humsynth::app::AddSynthOptions(*batch_cmd, c.synth, c.reference_frame);
+  humsynth::app::AddSynthOptions(*batch_cmd, c.synth, c.line);
   humsynth::app::AddReplayOptions(*batch_cmd, c.replay);
   for (const std::string& name : OptionNames(*batch_cmd)) {
     if (!before_stage_options.count(name) && name != "--markerset" && name != "--up") {
@@ -299,7 +299,7 @@ int Execute(const CLI::App& app, CommandLine& c) {
   }
   if (c.synth.command->parsed()) {
     humsynth::app::SynthOptions& synth = c.synth.options;
-    if (c.synth.reference_frame >= 0) synth.capture.reference_frame = c.synth.reference_frame;
+    c.synth.line.ApplyTo(synth);
     humsynth::app::RunSynth(synth, std::cout, std::cerr);
     return 0;
   }
@@ -315,7 +315,7 @@ int Execute(const CLI::App& app, CommandLine& c) {
   const bool terminal = isatty(STDERR_FILENO) != 0;
   if (c.run.command->parsed()) {
     humsynth::app::RunOptions& run = c.run.options;
-    if (c.run.reference_frame >= 0) run.synth.capture.reference_frame = c.run.reference_frame;
+    c.run.line.ApplyTo(run.synth);
     run.progress = terminal && !c.run.quiet;
     humsynth::app::RunCapture(run, std::cout, std::cerr);
     return 0;

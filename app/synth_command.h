@@ -30,8 +30,10 @@ struct CaptureFacts {
   std::vector<std::string> notes;  ///< in order; the log has each as "note: …"
 };
 
-/// Segment frames of any capture humsynth reads: marker clusters fitted for C3D and TRC, joints
-/// taken directly for BVH. Messages go to `log`; the file's facts to `facts` when given.
+/// Segment frames of any capture humsynth reads (synth::ReadCapture): marker clusters fitted for
+/// C3D and TRC, joints or bones taken directly for BVH and ASF/AMC. The readers' notes and the
+/// framing's messages go to `log` (also when the capture turns out unusable, before the error);
+/// the file's facts to `facts` when given.
 synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostream& log,
                                        CaptureFacts* facts = nullptr);
 
@@ -39,7 +41,7 @@ struct SynthOptions {
   CaptureOptions capture;
   std::string topology;  ///< topology file; empty: the paper's
   synth::JointSynthesisOptions joint;
-  std::string frame_selection = "all";
+  synth::FrameSelection frame_selection = synth::FrameSelection::kAll;
   int max_frames = 0;
   int repeats = 1;
   std::string output;

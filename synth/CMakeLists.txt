@@ -21,9 +21,9 @@ humsynth_add_library(synth
     src/capture/bvh.cc
     src/capture/c3d_reader.cc
     src/capture/c3d_writer.cc
-    src/capture/marker_capture.cc
-    src/capture/marker_capture_reader.cc
+    src/capture/capture_reader.cc
     "${CMAKE_CURRENT_BINARY_DIR}/embedded_marker_sets.cc"
+    src/capture/length_unit.cc
     src/capture/marker_set.cc
     src/capture/trc.cc
     src/framing/segment_fit.cc
@@ -37,6 +37,8 @@ humsynth_add_library(synth
     src/model/body_model.cc
     src/model/example_chains.cc
     src/model/joint_models.cc
+    src/model/marker_capture.cc
+    src/model/marker_set.cc
     src/model/segment_frames.cc
     src/model/skeleton.cc
     src/model/topology.cc
@@ -48,6 +50,7 @@ humsynth_add_library(synth
     src/synthesis/joint_observability.cc
     src/synthesis/joint_residual.cc
     src/synthesis/joint_synthesis.cc
+    src/synthesis/joint_synthesis_options.cc
     src/synthesis/joint_uncertainty.cc
     src/synthesis/projected_samples_cost.cc
     src/synthesis/pseudo_inverse.cc

@@ -12,6 +12,8 @@ humsynth_add_test(synth_test
     synth/capture/asf_amc_test.cc
     synth/capture/bvh_test.cc
     synth/capture/c3d_test.cc
+    synth/capture/capture_reader_test.cc
+    synth/capture/length_unit_test.cc
     synth/capture/marker_set_test.cc
     synth/capture/trc_test.cc
     synth/framing/segment_fit_test.cc
@@ -23,10 +25,13 @@ humsynth_add_test(synth_test
     synth/math/dual_quaternion_test.cc
     synth/math/error_metric_test.cc
     synth/model/joint_models_test.cc
+    synth/model/marker_capture_test.cc
+    synth/model/marker_set_test.cc
     synth/synthesis/convergence_callback_test.cc
     synth/synthesis/joint_estimate_test.cc
     synth/synthesis/joint_observability_test.cc
     synth/synthesis/joint_residual_test.cc
+    synth/synthesis/joint_synthesis_options_test.cc
     synth/synthesis/joint_synthesis_test.cc
     synth/synthesis/skeleton_synthesis_test.cc
     synth/synthetic/performer_test.cc

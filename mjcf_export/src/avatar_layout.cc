@@ -382,9 +382,10 @@ void AddMassAndCapsules(const AvatarOptions& options, Tree& tree) {
     double radius = CapsuleRadiusFraction(body.name) * length;
     const double lowest = std::min(body.proximal.z(), body.distal.z());
     if (BaseName(body.name) == "foot" && lowest >= kMinFootRadiusM && lowest < radius) {
-      // The capture's floor is z = 0 (DESIGN's world frame). A foot reaching below it at the
-      // reference would kick the avatar off the floor the moment a scene starts from its
-      // keyframe, so where the capsule's axis stays above the floor its sole just touches it.
+      // The capture's floor is z = 0 (the world frame of docs/file-formats.md). A foot reaching
+      // below it at the reference would kick the avatar off the floor the moment a scene starts
+      // from its keyframe, so where the capsule's axis stays above the floor its sole just touches
+      // it.
       radius = lowest;
     }
     body.capsules.push_back({body.name + "_capsule", body.proximal, body.distal, radius});

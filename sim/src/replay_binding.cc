@@ -20,7 +20,7 @@ std::string Name(const mjModel& m, mjtObj type, int id) {
   return name ? name : "#" + std::to_string(id);
 }
 
-// The distal segment of each chain end (DESIGN.md).
+// The distal segment of each chain end (docs/file-formats.md).
 const std::vector<std::pair<std::string, std::string>>& ChainEnds() {
   static const std::vector<std::pair<std::string, std::string>> ends = {{"head_end", "head"},
                                                                         {"hand_l_end", "hand_l"},
@@ -36,8 +36,9 @@ void BindJoints(ReplayBinding& b) {
   const int root = mj_name2id(&m, mjOBJ_JOINT, "root");
   if (root < 0 || m.jnt_type[root] != mjJNT_FREE ||
       Name(m, mjOBJ_BODY, m.jnt_bodyid[root]) != "pelvis") {
-    throw InputError(b.files.model +
-                     ": no free joint 'root' on body 'pelvis' (DESIGN.md's avatar)");
+    throw InputError(
+        b.files.model +
+        ": no free joint 'root' on body 'pelvis' (the avatar of docs/file-formats.md)");
   }
   b.root_qpos = m.jnt_qposadr[root];
   b.root_dof = m.jnt_dofadr[root];

@@ -28,11 +28,11 @@ const std::map<std::string, std::set<std::string>>& RoleMayInclude() {
       {"math", {"base"}},
       {"model", {"base", "math"}},
       {"io", {"base", "math", "model"}},
-      {"capture", {"base", "math", "model"}},
-      {"framing", {"base", "math", "model", "capture"}},
+      {"framing", {"base", "math", "model"}},
+      {"capture", {"base", "math", "model", "framing"}},
       {"synthesis", {"base", "math", "model"}},
       {"analysis", {"base", "math", "model", "synthesis"}},
-      {"synthetic", {"base", "math", "model", "io", "capture"}},
+      {"synthetic", {"base", "math", "model", "io", "framing", "capture"}},
   };
   return allowed;
 }

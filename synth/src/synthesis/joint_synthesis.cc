@@ -49,8 +49,12 @@ constexpr double kPredictedStep = 5e-4;
 constexpr double kNever = std::numeric_limits<double>::infinity();  // (predict, solve none)
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(const JointSynthesisOptions& options) {
-  if (options.loss == "huber") return std::make_unique<ceres::HuberLoss>(options.loss_scale);
-  if (options.loss == "cauchy") return std::make_unique<ceres::CauchyLoss>(options.loss_scale);
+  if (options.loss == RobustLoss::kHuber) {
+    return std::make_unique<ceres::HuberLoss>(options.loss_scale);
+  }
+  if (options.loss == RobustLoss::kCauchy) {
+    return std::make_unique<ceres::CauchyLoss>(options.loss_scale);
+  }
   return nullptr;
 }
 
@@ -156,7 +160,7 @@ JointFit::JointFit(JointType type, const JointMotion& motion, const JointEstimat
     : type(type),
       dof(DegreesOfFreedom(type)),
       options(options),
-      projected(options.solver == "projected"),
+      projected(options.solver == JointSolver::kProjected),
       residuals(8 * motion.relative.size()),
       angles(angles) {
   o = options.local_origin ? Eigen::Vector3d(0.5 * (motion.parent_origin + motion.child_origin))
@@ -551,14 +555,8 @@ void JointSynthesisOptions::Validate() const {
         "--translation-scale must be 0 (the paper's metric) or a length in metres, got " +
         std::to_string(translation_scale_m));
   }
-  if (loss != "none" && loss != "huber" && loss != "cauchy") {
-    throw InputError("--loss must be none, huber or cauchy, got '" + loss + "'");
-  }
   if (!(loss_scale > 0)) throw InputError("--loss-scale must be positive");
   if (max_iterations < 1) throw InputError("--max-iterations must be at least 1");
-  if (solver != "projected" && solver != "blocks") {
-    throw InputError("--solver must be projected or blocks, got '" + solver + "'");
-  }
 }
 
 JointErrors MeasureJointErrors(const Joint& joint, const std::vector<double>& angles,

@@ -185,7 +185,7 @@ TEST_P(C3dRoundTrip, KeepsCoordinatesLabelsMissingSamplesAndHeader) {
   C3dWriteOptions options;
   options.processor = processor;
   options.float_storage = float_storage;
-  options.units = units;
+  options.units = ParseLengthUnit(units, "units");
   // 0.1 mm a step in every unit, so the 3 m cube fits int16 (32767 x 0.1 mm = 3.28 m).
   const double metres_per_unit = units == "mm" ? 1e-3 : units == "cm" ? 1e-2 : 1.0;
   options.int16_scale = 1e-4 / metres_per_unit;
@@ -281,28 +281,28 @@ TEST(C3dWriter, RejectsValuesThatOverflowInt16) {
   options.float_storage = false;
   options.int16_scale = 0.1;  // mm: at most 3276.7 mm
   c.position(2, 1) = Eigen::Vector3d(0.1, 3.3, 0.0);
-  EXPECT_THROW(EncodeC3d(c, options), std::invalid_argument);
+  EXPECT_THROW(EncodeC3d(c, options), InputError);
   c.position(2, 1) = Eigen::Vector3d(0.1, 3.2, 0.0);
   EXPECT_NO_THROW(EncodeC3d(c, options));
   c.position(2, 1) = Eigen::Vector3d(-3.3, 0.0, 0.0);
-  EXPECT_THROW(EncodeC3d(c, options), std::invalid_argument);
+  EXPECT_THROW(EncodeC3d(c, options), InputError);
 }
 
 TEST(C3dWriter, RejectsBadOptionsAndCaptures) {
   const MarkerCapture c = SyntheticCapture(4, 2);
   C3dWriteOptions options;
-  options.units = "in";
-  EXPECT_THROW(EncodeC3d(c, options), std::invalid_argument);
+  // Units are a LengthUnit: a word outside mm, cm and m is refused where it is read.
+  EXPECT_THROW(ParseLengthUnit("in", "units"), InputError);
   options = {};
   options.float_storage = false;
   options.int16_scale = 0.0;
-  EXPECT_THROW(EncodeC3d(c, options), std::invalid_argument);
+  EXPECT_THROW(EncodeC3d(c, options), InputError);
   MarkerCapture bad = c;
   bad.rate_hz = 0.0;
-  EXPECT_THROW(EncodeC3d(bad), std::invalid_argument);
+  EXPECT_THROW(EncodeC3d(bad), InputError);
   bad = c;
   bad.positions.pop_back();
-  EXPECT_THROW(EncodeC3d(bad), std::invalid_argument);
+  EXPECT_THROW(EncodeC3d(bad), InputError);
 }
 
 TEST(C3dWriter, WritesMoreThan65535Frames) {
@@ -490,7 +490,7 @@ TEST(C3dReader, TakesTheFirstUsedLabelsWhenLabelsHasMoreSlots) {
 
 TEST(C3dReader, AcceptsUpperCaseUnitsAndKeepsTheDeclaredUnit) {
   C3dWriteOptions options;
-  options.units = "cm";
+  options.units = LengthUnit::kCentimetre;
   const MarkerCapture in = SyntheticCapture(4, 2);
   std::string b = EncodeC3d(in, options);
   const std::size_t at = ParameterData(b, "UNITS");
