@@ -19,6 +19,8 @@
 #include <utility>
 #include <vector>
 
+#include <unistd.h>  // getpid
+
 #include "support/test_support.h"
 
 namespace humsynth::synth {
@@ -30,8 +32,11 @@ using ::testing::Pair;
 
 namespace fs = std::filesystem;
 
+// One folder per process: ctest runs each test in a process of its own, several at once, and
+// they must not clear each other's files.
 fs::path TempFolder(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("humsynth_capture_reader_test_" + name);
+  const fs::path dir = fs::temp_directory_path() / ("humsynth_capture_reader_test_" + name + "_" +
+                                                    std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
