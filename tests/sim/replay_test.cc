@@ -324,16 +324,23 @@ TEST_F(Replay, AJumpInTheTrajectoryRunsOnTheServoAloneAndIsNamed) {
   }
 }
 
+// The avatar with servos 10^4 times stiffer than the exporter's: at a 20 ms step explicit Euler
+// in the position gain blows up within a few steps.
+ModelPtr TooStiffAvatar(const synth::Skeleton& skeleton) {
+  ModelPtr model = Avatar(skeleton);
+  for (int a = 0; a < model->nu; ++a) {
+    model->actuator_gainprm[a * mjNGAIN] *= 1e4;
+    model->actuator_biasprm[a * mjNBIAS + 1] *= 1e4;
+  }
+  return model;
+}
+
 TEST(ReplayDivergence, IsReportedNotHidden) {
   // Servos 10^4 times stiffer than the exporter's, at a 20 ms step: explicit Euler in the position
   // gain blows up within a few steps, MuJoCo flags a bad qacc/qvel and resets the state.
   InstallMujocoHandlers();
   const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 60);
-  ModelPtr model = Avatar(p.truth);
-  for (int a = 0; a < model->nu; ++a) {
-    model->actuator_gainprm[a * mjNGAIN] *= 1e4;
-    model->actuator_biasprm[a * mjNBIAS + 1] *= 1e4;
-  }
+  ModelPtr model = TooStiffAvatar(p.truth);
   const Replayer replayer(*model, p.truth_trajectory, p.true_segments);
   ReplayOptions options;
   options.timestep_s = 0.02;
@@ -356,11 +363,7 @@ TEST(ReplayDivergence, SaysWhenAndWhy) {
   // state on a bad qacc or qvel, and the run says which.
   InstallMujocoHandlers();
   const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 60);
-  ModelPtr model = Avatar(p.truth);
-  for (int a = 0; a < model->nu; ++a) {
-    model->actuator_gainprm[a * mjNGAIN] *= 1e4;
-    model->actuator_biasprm[a * mjNBIAS + 1] *= 1e4;
-  }
+  ModelPtr model = TooStiffAvatar(p.truth);
   ReplayOptions options;
   options.timestep_s = 0.02;
   options.feed_forward = FeedForward::kNone;
