@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -54,16 +53,32 @@ struct Include {
   std::string header;
 };
 
+// Plain string scanning rather than std::regex: GCC 12 warns falsely inside <regex> under the
+// sanitizers' -O1, and the include lines here are simple.
 std::vector<Include> IncludesOf(const fs::path& file) {
-  static const std::regex include(R"(^\s*#\s*include\s*[<"]([^>"]+)[>"])");
   std::vector<Include> found;
   std::ifstream in(file);
   std::string text;
   for (int line = 1; std::getline(in, text); ++line) {
-    std::smatch m;
-    if (std::regex_search(text, m, include)) found.push_back({file, line, m[1].str()});
+    const std::size_t hash = text.find_first_not_of(" \t");
+    if (hash == std::string::npos || text[hash] != '#') continue;
+    const std::size_t word = text.find_first_not_of(" \t", hash + 1);
+    if (word == std::string::npos || text.compare(word, 7, "include") != 0) continue;
+    const std::size_t open = text.find_first_of("<\"", word + 7);
+    if (open == std::string::npos) continue;
+    const std::size_t close = text.find(text[open] == '<' ? '>' : '"', open + 1);
+    if (close == std::string::npos) continue;
+    found.push_back({file, line, text.substr(open + 1, close - open - 1)});
   }
   return found;
+}
+
+// The first folder of `header` after `prefix`, or empty when it does not start so.
+std::string FolderAfter(const std::string& header, const std::string& prefix) {
+  if (header.compare(0, prefix.size(), prefix) != 0) return {};
+  const std::size_t slash = header.find('/', prefix.size());
+  return slash == std::string::npos ? std::string()
+                                    : header.substr(prefix.size(), slash - prefix.size());
 }
 
 std::vector<fs::path> SourcesUnder(const fs::path& folder) {
@@ -86,18 +101,20 @@ std::string Where(const Include& include) {
 std::string RoleOf(const fs::path& file) {
   const fs::path relative = fs::relative(file, kSource / "synth");
   auto it = relative.begin();
-  if (*it == "include") std::advance(it, 3);  // include/humsynth/synth/<role>
-  else ++it;                                  // src/<role>
+  if (*it == "include")
+    std::advance(it, 3);  // include/humsynth/synth/<role>
+  else
+    ++it;  // src/<role>
   return it == relative.end() ? std::string() : it->string();
 }
 
 // The role a synth include names: <humsynth/synth/ROLE/x.h> or "ROLE/internal/x.h".
 std::string RoleNamed(const std::string& header) {
-  static const std::regex pub(R"(^humsynth/synth/([a-z_]+)/)");
-  static const std::regex internal(R"(^([a-z_]+)/internal/)");
-  std::smatch m;
-  if (std::regex_search(header, m, pub) || std::regex_search(header, m, internal)) {
-    return m[1].str();
+  const std::string pub = FolderAfter(header, "humsynth/synth/");
+  if (!pub.empty()) return pub;
+  const std::size_t slash = header.find('/');
+  if (slash != std::string::npos && header.compare(slash, 10, "/internal/") == 0) {
+    return header.substr(0, slash);
   }
   return {};
 }
@@ -120,8 +137,8 @@ TEST(DependencyDirection, SynthRolesIncludeOnlyTheRolesBelowThem) {
       const std::string named = RoleNamed(include.header);
       if (named.empty() || named == role) continue;
       ++checked;
-      EXPECT_EQ(allowed->second.count(named), 1u) << Where(include) << ": " << role
-                                                  << " may not depend on " << named;
+      EXPECT_EQ(allowed->second.count(named), 1u)
+          << Where(include) << ": " << role << " may not depend on " << named;
     }
   }
   // The synth sources include other roles about ninety times; far fewer found means the scan or
@@ -130,15 +147,12 @@ TEST(DependencyDirection, SynthRolesIncludeOnlyTheRolesBelowThem) {
 }
 
 TEST(DependencyDirection, ModulesIncludeOnlyTheModulesBelowThem) {
-  static const std::regex ours(R"(^humsynth/([a-z_]+)/)");
   for (const auto& [module, allowed] : ModuleMayInclude()) {
     for (const fs::path& file : SourcesUnder(kSource / module)) {
       for (const Include& include : IncludesOf(file)) {
-        std::smatch m;
-        if (!std::regex_search(include.header, m, ours)) continue;
         // sim_render's headers live under humsynth/sim/ too; they are sim's to include.
-        const std::string named = m[1].str();
-        if (named == module) continue;
+        const std::string named = FolderAfter(include.header, "humsynth/");
+        if (named.empty() || named == module) continue;
         EXPECT_EQ(allowed.count(named), 1u)
             << Where(include) << ": " << module << " may not depend on " << named;
       }
