@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "replay_command.h"
+
 namespace humsynth::app {
 
 CLI::App* AddRenderCommand(CLI::App& app, RenderCommandOptions& options) {
@@ -32,13 +34,10 @@ CLI::App* AddRenderCommand(CLI::App& app, RenderCommandOptions& options) {
 
 void RunRender(const RenderCommandOptions& options, std::ostream& out, std::ostream& log) {
   const std::filesystem::path dir(options.dir);
-  sim::ReplayFileNames files;
   // The scene adds floor, lights and sky around the same avatar; its include is resolved from
   // the file's folder, so it is loaded from disk.
   const bool scene = std::filesystem::exists(dir / "scene.xml");
-  files.model = (dir / (scene ? "scene.xml" : "avatar.xml")).string();
-  files.trajectory = (dir / "trajectory.csv").string();
-  files.segments = (dir / "segments.csv").string();
+  const sim::ReplayFileNames files = RunFolderFiles(dir, scene ? "scene.xml" : "avatar.xml");
 
   sim::PictureOptions pictures;
   pictures.moments = options.moments;

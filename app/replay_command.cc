@@ -116,14 +116,19 @@ std::vector<sim::ReplayRun> ReplayInMemory(const ReplayCommandOptions& options,
   return runs;
 }
 
+sim::ReplayFileNames RunFolderFiles(const std::filesystem::path& dir,
+                                    const std::string& model_file) {
+  sim::ReplayFileNames files;
+  files.model = (dir / model_file).string();
+  files.trajectory = (dir / "trajectory.csv").string();
+  files.segments = (dir / "segments.csv").string();
+  return files;
+}
+
 std::vector<sim::ReplayRun> ReplayDir(const ReplayCommandOptions& options, std::ostream& out,
                                       std::ostream& log) {
   Plan(options);  // bad options are said before any file is read
-  const std::filesystem::path dir(options.dir);
-  sim::ReplayFileNames files;
-  files.model = (dir / "avatar.xml").string();
-  files.trajectory = (dir / "trajectory.csv").string();
-  files.segments = (dir / "segments.csv").string();
+  const sim::ReplayFileNames files = RunFolderFiles(options.dir);
   const sim::ModelPtr model = sim::LoadModelFromFile(files.model);
   for (const std::string& warning : sim::TakeMujocoWarnings()) log << "MuJoCo: " << warning << "\n";
   synth::SegmentFrames segments = synth::ReadSegmentFramesCsv(files.segments);

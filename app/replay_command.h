@@ -4,6 +4,7 @@
 #include <humsynth/synth/model/segment_frames.h>
 #include <humsynth/synth/model/trajectory.h>
 
+#include <filesystem>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -37,6 +38,11 @@ std::vector<sim::ReplayRun> ReplayInMemory(const ReplayCommandOptions& options,
                                            synth::SegmentFrames segments,
                                            const sim::ReplayFileNames& files, std::ostream& out,
                                            std::ostream& log);
+
+/// The files of a run folder `dir` that a replay is made of: the model (`model_file`, avatar.xml
+/// or scene.xml), trajectory.csv and segments.csv, as messages name them.
+sim::ReplayFileNames RunFolderFiles(const std::filesystem::path& dir,
+                                    const std::string& model_file = "avatar.xml");
 
 /// The work of `humsynth replay DIR` without its verdict: reads DIR's avatar.xml (MuJoCo's
 /// warnings about it go to `log` as "MuJoCo: …"), trajectory.csv and segments.csv, and replays

@@ -43,9 +43,7 @@ struct Avatar {
 
 Avatar CompileAvatar(const fs::path& folder, const SynthRun& synthesized, std::ostream& log) {
   Avatar avatar;
-  avatar.files.model = (folder / "avatar.xml").string();
-  avatar.files.trajectory = (folder / "trajectory.csv").string();
-  avatar.files.segments = (folder / "segments.csv").string();
+  avatar.files = RunFolderFiles(folder);
   avatar.model =
       sim::LoadModelFromMemory({{avatar.files.model, synthesized.avatar_mjcf}}, avatar.files.model);
   avatar.warnings = sim::TakeMujocoWarnings();
@@ -64,10 +62,7 @@ struct Pictures {
 // include of avatar.xml resolved among them. Pictures are a view, not a result: a machine without
 // GL or a drawing that fails gets a note in the report, and the run goes on.
 Pictures Draw(const fs::path& folder, const SynthRun& synthesized, std::ostream& log) {
-  sim::ReplayFileNames files;
-  files.model = (folder / "scene.xml").string();
-  files.trajectory = (folder / "trajectory.csv").string();
-  files.segments = (folder / "segments.csv").string();
+  const sim::ReplayFileNames files = RunFolderFiles(folder, "scene.xml");
   Pictures drawing;
   try {
     const sim::ModelPtr model =
