@@ -41,7 +41,9 @@ humsynth_add_library(synth
     src/model/marker_set.cc
     src/model/segment_frames.cc
     src/model/skeleton.cc
+    src/model/skeleton_kinematics.cc
     src/model/topology.cc
+    src/model/world_markers.cc
     src/synthesis/child_offset.cc
     src/synthesis/convergence_callback.cc
     src/synthesis/gauss_newton_step.cc
@@ -52,6 +54,7 @@ humsynth_add_library(synth
     src/synthesis/joint_synthesis.cc
     src/synthesis/joint_synthesis_options.cc
     src/synthesis/joint_uncertainty.cc
+    src/synthesis/marker_placement.cc
     src/synthesis/projected_samples_cost.cc
     src/synthesis/pseudo_inverse.cc
     src/synthesis/reference_pose.cc

@@ -27,6 +27,7 @@ humsynth_add_test(synth_test
     synth/model/joint_models_test.cc
     synth/model/marker_capture_test.cc
     synth/model/marker_set_test.cc
+    synth/model/skeleton_kinematics_test.cc
     synth/synthesis/convergence_callback_test.cc
     synth/synthesis/joint_estimate_test.cc
     synth/synthesis/joint_observability_test.cc
@@ -34,6 +35,7 @@ humsynth_add_test(synth_test
     synth/synthesis/joint_synthesis_options_test.cc
     synth/synthesis/joint_synthesis_test.cc
     synth/synthesis/skeleton_synthesis_test.cc
+    synth/synthesis/marker_placement_test.cc
     synth/synthetic/performer_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)
 # joint_residual_test and convergence_callback_test are white-box tests of the synthesis' internals

@@ -131,16 +131,37 @@ SegmentFrames FitClusters(const MarkerCapture& capture, const MarkerSet& set,
                           const SegmentFitOptions& options, std::vector<std::string> messages);
 }  // namespace
 
+WorldMarkers MarkersInWorld(const MarkerCapture& capture, const MarkerSet& set, char up) {
+  const Eigen::Matrix3d to_world = UpAxisRotation(up ? up : capture.up_axis);
+  WorldMarkers out;
+  out.rate_hz = capture.rate_hz;
+  std::vector<int> points;
+  for (const std::string& label : set.AllLabels()) {
+    const int index = capture.MarkerIndex(label);
+    if (index < 0) continue;
+    out.labels.push_back(label);
+    points.push_back(index);
+  }
+  const int frames = capture.FrameCount();
+  out.positions.reserve(static_cast<std::size_t>(frames) * points.size());
+  for (int f = 0; f < frames; ++f) {
+    for (int index : points) out.positions.push_back(to_world * capture.position(f, index));
+  }
+  return out;
+}
+
 SegmentFrames FitSegmentFrames(const MarkerCapture& capture, const MarkerSet& set,
                                const SegmentFitOptions& options) {
   internal::Completion completion = internal::CompleteTwoMarkerSegments(capture, set, options);
-  if (completion.changed) {
-    SegmentFrames out =
-        FitClusters(completion.capture, completion.set, options, std::move(completion.messages));
-    out.source = capture.path;
-    return out;
-  }
-  return FitClusters(capture, set, options, std::move(completion.messages));
+  SegmentFrames out =
+      completion.changed
+          ? FitClusters(completion.capture, completion.set, options,
+                        std::move(completion.messages))
+          : FitClusters(capture, set, options, std::move(completion.messages));
+  out.source = capture.path;
+  // From the capture as read: the virtual markers completion added are not captured markers.
+  out.markers = MarkersInWorld(capture, set, options.up);
+  return out;
 }
 
 namespace {

@@ -2,6 +2,7 @@
 #include <humsynth/synth/base/input_error.h>
 #include <humsynth/synth/synthesis/joint_ik.h>
 #include <humsynth/synth/synthesis/joint_observability.h>
+#include <humsynth/synth/synthesis/marker_placement.h>
 #include <humsynth/synth/synthesis/skeleton_synthesis.h>
 
 #include <algorithm>
@@ -306,6 +307,7 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
     joint.hinge_ranges = solution.ranges;
     add_site(joint.child);
   }
+  skeleton.markers = PlaceMarkers(skeleton, frames);
 
   // Trajectories for every capture frame.
   Trajectory& t = out.trajectory;

@@ -34,9 +34,13 @@ struct SegmentFitOptions {
   double min_spread_m = 2e-3;
 };
 
+/// The markers `set` names that `capture` holds, each label once in the set's order, converted to
+/// the Z-up world with `up` ('x', 'y', 'z'; 0 for the capture's usual axis).
+WorldMarkers MarkersInWorld(const MarkerCapture& capture, const MarkerSet& set, char up = 0);
+
 /// Fits every segment of `set` in every frame of `capture` (docs/file-formats.md, "Segment
 /// frames"). Segments with fewer than 3 markers present in the file, or never tracked, are left
-/// out with a message; markers hidden at the reference frame are placed into the reference shape
+/// out with a message; `markers` holds MarkersInWorld(capture, set, up); markers hidden at the reference frame are placed into the reference shape
 /// from the nearest frame where they and 3 others are visible. Throws InputError when no frame can
 /// serve as the reference or `reference_frame` is out of range or leaves a segment untracked.
 SegmentFrames FitSegmentFrames(const MarkerCapture& capture, const MarkerSet& set,

@@ -6,6 +6,7 @@
 /// found from these frames are directly in world coordinates there.
 
 #include <humsynth/synth/math/dual_quaternion.h>
+#include <humsynth/synth/model/world_markers.h>
 
 #include <cstdint>
 #include <string>
@@ -48,6 +49,8 @@ struct SegmentFrames {
   std::vector<SegmentTrack> segments;
   /// Plain-words notes: segments left out and why, frames dropped, and similar.
   std::vector<std::string> messages;
+  /// The markers the clusters were fitted to, in the world; empty for BVH.
+  WorldMarkers markers;
 
   /// nullptr when the segment is not tracked anywhere.
   const SegmentTrack* find(std::string_view name) const;

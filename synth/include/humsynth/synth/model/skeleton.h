@@ -71,6 +71,17 @@ struct SkeletonJoint {
   Joint joint() const { return Joint{name, type, center, axes}; }
 };
 
+/// A captured marker as the model carries it: fixed in its segment, so the model's marker follows
+/// the segment's body.
+struct SkeletonMarker {
+  std::string label;    ///< as the marker set names it
+  std::string segment;  ///< the segment it moves with
+  /// Its position in the segment's body frame (world-aligned at the reference configuration,
+  /// origin at Skeleton::BodyOrigin(segment)), metres.
+  Eigen::Vector3d local = Eigen::Vector3d::Zero();
+  std::string site;  ///< the avatar's site: `marker_<label>` made a valid, unique name
+};
+
 struct Skeleton {
   std::string source;  ///< the capture it came from
   int reference_frame = 0;
@@ -82,11 +93,26 @@ struct Skeleton {
   /// identity rotation; the small offset is what synthesis found the reference frame's own noise
   /// to be. Segments absent here are placed at their joint centre by readers that need a site.
   std::map<std::string, DualQuaterniond> frame_sites;
+  /// The captured markers on the model, in the order of the capture's marker set; empty for a
+  /// skeleton synthesized from segment poses alone (BVH).
+  std::vector<SkeletonMarker> markers;
 
   const SkeletonJoint* find(const std::string& name) const;
   /// Hinge names of all joints in MJCF order (the trajectory.csv columns).
   std::vector<std::string> HingeNames() const;
   int Dof() const;
+  /// Where `segment`'s body frame sits in the world at the reference configuration, as the avatar
+  /// places it (mjcf_export/avatar_mjcf.h): the root at its captured frame (frame_sites; without
+  /// one, the mean of its child joints' centres), every other segment at the centre of the joint
+  /// it hangs from.
+  /// Throws std::invalid_argument for a segment not in the skeleton.
+  Eigen::Vector3d BodyOrigin(const std::string& segment) const;
+  /// A marker's position in the world at the reference configuration: BodyOrigin + local.
+  Eigen::Vector3d MarkerReference(const SkeletonMarker& marker) const;
 };
+
+/// `marker_<label>` with every character outside [A-Za-z0-9_.-] replaced by '_', and `_2`, `_3`,
+/// … appended until it differs from every name in `taken`.
+std::string MarkerSiteName(const std::string& label, const std::vector<std::string>& taken);
 
 }  // namespace humsynth::synth
