@@ -82,6 +82,14 @@ const std::vector<JointProblem>& GetJointProblems(int frames) {
   return it->second;
 }
 
+// The per-joint synthesis on its own: skeleton refinement on the markers has its own benchmark
+// (refinement_bench.cc).
+hs::SynthesisOptions PerJoint() {
+  hs::SynthesisOptions options;
+  options.refine = false;
+  return options;
+}
+
 void SetFramesRate(benchmark::State& state, int frames) {
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * frames,
                                                   benchmark::Counter::kIsRate);
@@ -95,7 +103,7 @@ void BM_WholeSkeleton(benchmark::State& state) {
   int joints = 0;
   for (auto _ : state) {
     const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
-    const hs::SynthesisResult result = hs::SynthesizeSkeleton(segments);
+    const hs::SynthesisResult result = hs::SynthesizeSkeleton(segments, PerJoint());
     joints = static_cast<int>(result.solutions.size());
     benchmark::DoNotOptimize(result.trajectory.angles.data());
   }
@@ -149,7 +157,7 @@ void BM_WholeVsClosedFormAlternated(benchmark::State& state) {
     RunClosedForm(p);
     const double t1 = ThreadSeconds();
     const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
-    const hs::SynthesisResult result = hs::SynthesizeSkeleton(segments);
+    const hs::SynthesisResult result = hs::SynthesizeSkeleton(segments, PerJoint());
     benchmark::DoNotOptimize(result.trajectory.angles.data());
     const double t2 = ThreadSeconds();
     ratios.push_back((t2 - t1) / (t1 - t0));
@@ -167,7 +175,7 @@ BENCHMARK(BM_WholeVsClosedFormAlternated)->Arg(1500)->Iterations(15)->Unit(bench
 void BM_WholeSkeletonBlocks(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
   const hs::Performer& p = GetPerformer(frames);
-  hs::SynthesisOptions options;
+  hs::SynthesisOptions options = PerJoint();
   options.joint.solver = hs::JointSolver::kBlocks;
   for (auto _ : state) {
     const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
@@ -216,7 +224,7 @@ BENCHMARK(BM_WholeSkeletonSubsampled)
 void BM_WholeSkeletonInformative(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
   const hs::Performer& p = GetPerformer(frames);
-  hs::SynthesisOptions options;
+  hs::SynthesisOptions options = PerJoint();
   options.frame_selection = hs::FrameSelection::kInformative;
   options.max_frames = kSubsample;
   for (auto _ : state) {

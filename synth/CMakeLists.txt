@@ -61,6 +61,7 @@ humsynth_add_library(synth
     src/synthesis/reference_pose.cc
     src/synthesis/sample_block_cost.cc
     src/synthesis/sample_subset.cc
+    src/synthesis/skeleton_refinement.cc
     src/synthesis/skeleton_synthesis.cc
     src/synthetic/performer.cc
     src/synthetic/performer_files.cc

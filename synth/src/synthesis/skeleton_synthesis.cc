@@ -1,5 +1,6 @@
 #include <humsynth/synth/base/atomic_file.h>
 #include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/model/skeleton_kinematics.h>
 #include <humsynth/synth/synthesis/joint_ik.h>
 #include <humsynth/synth/synthesis/joint_observability.h>
 #include <humsynth/synth/synthesis/marker_placement.h>
@@ -169,6 +170,170 @@ JointSolution FitJoint(const std::string& name, JointType type, const JointMotio
   return out;
 }
 
+// The trajectory of every capture frame from each joint's angles over its frames: the root is
+// the captured pelvis frame (NaN where untracked), gaps in a joint's frames interpolated.
+Trajectory FillTrajectory(const SegmentFrames& frames, const Skeleton& skeleton,
+                          const std::vector<JointSolution>& solutions,
+                          std::vector<std::string>& messages) {
+  Trajectory t;
+  t.hinges = skeleton.HingeNames();
+  const int n = frames.frame_count;
+  const std::size_t h = t.hinges.size();
+  t.time_s.resize(n);
+  t.root.resize(n);
+  t.angles.assign(static_cast<std::size_t>(n) * h, kNaN);
+  const SegmentTrack* pelvis = frames.find("pelvis");
+  const DualQuaterniond unknown(Eigen::Quaterniond(kNaN, kNaN, kNaN, kNaN),
+                                Eigen::Quaterniond(kNaN, kNaN, kNaN, kNaN));
+  for (int f = 0; f < n; ++f) {
+    t.time_s[f] = frames.rate_hz > 0 ? f / frames.rate_hz : f;
+    t.root[f] = pelvis->tracked[f] ? pelvis->pose[f] : unknown;
+  }
+  std::size_t column = 0;
+  for (const JointSolution& s : solutions) {
+    const int dof = s.joint.Dof();
+    for (std::size_t i = 0; i < s.frames.size(); ++i) {
+      for (int k = 0; k < dof; ++k) {
+        t.angles[static_cast<std::size_t>(s.frames[i]) * h + column + k] = s.angles[i * dof + k];
+      }
+    }
+    int filled = 0;
+    for (int k = 0; k < dof; ++k) filled += Interpolate(t.angles, h, column + k, n);
+    if (filled > 0) {
+      messages.push_back(s.joint.name + ": " + std::to_string(filled / std::max(dof, 1)) +
+                         " frames without both segments tracked: angles interpolated");
+    }
+    column += dof;
+  }
+  return t;
+}
+
+// Each segment's captured frame in the refined model: K_s = D_s(f)⁻¹·P_s(f) (P_s = D_s·K_s),
+// averaged over the frames the refinement fitted, with D_s its refined poses. Synthesis' K_s
+// came from its own structure: kept beside the refined one, the model's segment frames follow
+// the captured ones less closely over every frame of the capture, not only those refined on (on
+// generated walk, dance and rom, seeds 1–2, 1,200 frames: 0.05–0.7 mm rms further at 1 mm
+// noise, 0.1–1.2 mm with 5 mm/rad of soft-tissue artefact).
+std::map<std::string, DualQuaterniond> RefitReferenceFrames(const SegmentFrames& frames,
+                                                            const RefinementResult& refined) {
+  const Skeleton& skeleton = refined.skeleton;
+  const SkeletonKinematics kinematics(skeleton);
+  KinematicState state;
+  std::vector<Eigen::Vector4d> turns(skeleton.segments.size(), Eigen::Vector4d::Zero());
+  std::vector<Eigen::Vector3d> shifts(skeleton.segments.size(), Eigen::Vector3d::Zero());
+  std::vector<int> counts(skeleton.segments.size(), 0);
+  const std::size_t hinges = refined.poses.hinges.size();
+  for (std::size_t i = 0; i < refined.frames.size(); ++i) {
+    const int f = refined.frames[i];
+    kinematics.Pose(kinematics.RootDisplacement(refined.poses.root[i]),
+                    &refined.poses.angles[i * hinges], state);
+    for (std::size_t s = 0; s < skeleton.segments.size(); ++s) {
+      const SegmentTrack* track = frames.find(skeleton.segments[s].name);
+      if (!track->tracked[f]) continue;
+      const DualQuaterniond k = state.segments[s].ToDualQuaternion().conjugate() * track->pose[f];
+      // q and −q are one turn: add each on the side of the sum so far.
+      const Eigen::Vector4d q = k.rotation().coeffs();
+      turns[s] += (turns[s].dot(q) < 0 ? -1.0 : 1.0) * q;
+      shifts[s] += k.translation();
+      ++counts[s];
+    }
+  }
+  std::map<std::string, DualQuaterniond> out;
+  for (std::size_t s = 0; s < skeleton.segments.size(); ++s) {
+    if (!counts[s]) continue;
+    out[skeleton.segments[s].name] = DualQuaterniond::FromRotationTranslation(
+        Eigen::Quaterniond(Eigen::Vector4d(turns[s].normalized())), shifts[s] / counts[s]);
+  }
+  return out;
+}
+
+// World ← segment frame at the reference configuration, K_s, for every segment of the skeleton:
+// `refitted` where it has the segment, else offset_s·pose_s(ref), which is synthesis' frame site
+// where the segment is tracked at the reference.
+std::map<std::string, DualQuaterniond> ReferenceFrames(
+    const SegmentFrames& frames, const Skeleton& skeleton,
+    const std::map<std::string, DualQuaterniond>& offsets,
+    const std::map<std::string, DualQuaterniond>& refitted) {
+  std::map<std::string, DualQuaterniond> out;
+  for (const SegmentDef& segment : skeleton.segments) {
+    const auto refit = refitted.find(segment.name);
+    out[segment.name] =
+        refit != refitted.end()
+            ? refit->second
+            : offsets.at(segment.name) * frames.find(segment.name)->pose[frames.reference_frame];
+  }
+  return out;
+}
+
+// The joint's motion over `samples` in the world at the reference, what its Ĵ(θ) matches:
+// P_s = D_s·K_s and D_child = D_parent·Ĵ(θ) give Ĵ(θ) = K_p·P_p(f)⁻¹·P_c(f)·K_c⁻¹.
+std::vector<DualQuaterniond> WorldMotion(const SegmentFrames& frames, const SkeletonJoint& joint,
+                                         const std::vector<int>& samples,
+                                         const std::map<std::string, DualQuaterniond>& sites) {
+  const SegmentTrack* parent = frames.find(joint.parent);
+  const SegmentTrack* child = frames.find(joint.child);
+  const DualQuaterniond k_parent = sites.at(joint.parent);
+  const DualQuaterniond k_child_inverse = sites.at(joint.child).conjugate();
+  std::vector<DualQuaterniond> out;
+  out.reserve(samples.size());
+  for (int f : samples) {
+    out.push_back(k_parent * parent->pose[f].conjugate() * child->pose[f] * k_child_inverse);
+  }
+  return out;
+}
+
+// Refines the synthesized skeleton on the captured markers, refits the frame sites to it, then
+// finds every frame's angles on the refined structure from the segment frames, joint by joint as
+// synthesis does, with each joint's errors and observed ranges measured again. False when the
+// refinement had nothing to fit (its message says why) and the skeleton is as synthesis left it.
+bool RefineOnMarkers(const SegmentFrames& frames, const SynthesisOptions& options,
+                     const std::map<std::string, DualQuaterniond>& offsets, SynthesisResult& out) {
+  RefinementOptions refinement;
+  refinement.frames = options.refine_frames;
+  RefinementResult refined =
+      RefineSkeleton(out.skeleton, frames.markers, out.trajectory, refinement);
+  out.messages.insert(out.messages.end(), refined.messages.begin(), refined.messages.end());
+  if (refined.frames.empty()) return false;
+  const std::map<std::string, DualQuaterniond> sites =
+      ReferenceFrames(frames, refined.skeleton, offsets, RefitReferenceFrames(frames, refined));
+  Skeleton& skeleton = out.skeleton;
+  skeleton = std::move(refined.skeleton);
+  // The frame sites refitted, and the markers' places in their bodies with them (the root's body
+  // origin is its frame site).
+  std::vector<Eigen::Vector3d> references;
+  for (const SkeletonMarker& m : skeleton.markers)
+    references.push_back(skeleton.MarkerReference(m));
+  for (auto& [segment, site] : skeleton.frame_sites) site = sites.at(segment);
+  for (std::size_t m = 0; m < references.size(); ++m) {
+    skeleton.markers[m].local = references[m] - skeleton.BodyOrigin(skeleton.markers[m].segment);
+  }
+  JointIkOptions ik;
+  ik.dual_weight =
+      options.joint.translation_scale_m > 0 ? 1.0 / options.joint.translation_scale_m : 1.0;
+  std::vector<JointSolution> series = out.solutions;
+  for (std::size_t j = 0; j < series.size(); ++j) {
+    SkeletonJoint& joint = skeleton.joints[j];
+    JointSolution& s = series[j];
+    s.joint = joint.joint();
+    const int dof = s.joint.Dof();
+    if (dof == 0) continue;
+    const std::vector<DualQuaterniond> motion = WorldMotion(frames, joint, s.frames, sites);
+    const Eigen::Vector3d child_origin = sites.at(joint.child).translation();
+    const Eigen::Vector3d o =
+        options.joint.local_origin
+            ? Eigen::Vector3d(0.5 * (sites.at(joint.parent).translation() + child_origin))
+            : Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < motion.size(); ++i) {
+      SolveJointAngles(s.joint, motion[i], i ? &s.angles[(i - 1) * dof] : nullptr,
+                       &s.angles[i * dof], ik, o);
+    }
+    joint.error = MeasureJointErrors(s.joint, s.angles, motion, child_origin);
+    joint.hinge_ranges = ObservedRanges(s.joint, s.angles);
+  }
+  out.trajectory = FillTrajectory(frames, skeleton, series, out.messages);
+  return true;
+}
+
 constexpr internal::EnumWords<FrameSelection, 3> kFrameSelectionWords = {
     {{FrameSelection::kAll, "all"},
      {FrameSelection::kEven, "even"},
@@ -192,6 +357,11 @@ void SynthesisOptions::Validate() const {
                      std::to_string(max_frames));
   }
   if (repeats < 1) throw InputError("--repeats must be at least 1, got " + std::to_string(repeats));
+  if (refine) {
+    RefinementOptions refinement;
+    refinement.frames = refine_frames;
+    refinement.Validate();
+  }
 }
 
 SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisOptions& options) {
@@ -309,36 +479,13 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
   }
   skeleton.markers = PlaceMarkers(skeleton, frames);
 
-  // Trajectories for every capture frame.
-  Trajectory& t = out.trajectory;
-  t.hinges = skeleton.HingeNames();
-  const int n = frames.frame_count;
-  const std::size_t h = t.hinges.size();
-  t.time_s.resize(n);
-  t.root.resize(n);
-  t.angles.assign(static_cast<std::size_t>(n) * h, kNaN);
-  const SegmentTrack* pelvis = frames.find("pelvis");
-  const DualQuaterniond unknown(Eigen::Quaterniond(kNaN, kNaN, kNaN, kNaN),
-                                Eigen::Quaterniond(kNaN, kNaN, kNaN, kNaN));
-  for (int f = 0; f < n; ++f) {
-    t.time_s[f] = frames.rate_hz > 0 ? f / frames.rate_hz : f;
-    t.root[f] = pelvis->tracked[f] ? pelvis->pose[f] : unknown;
-  }
-  std::size_t column = 0;
-  for (const JointSolution& s : out.solutions) {
-    const int dof = s.joint.Dof();
-    for (std::size_t i = 0; i < s.frames.size(); ++i) {
-      for (int k = 0; k < dof; ++k) {
-        t.angles[static_cast<std::size_t>(s.frames[i]) * h + column + k] = s.angles[i * dof + k];
-      }
-    }
-    int filled = 0;
-    for (int k = 0; k < dof; ++k) filled += Interpolate(t.angles, h, column + k, n);
-    if (filled > 0) {
-      out.messages.push_back(s.joint.name + ": " + std::to_string(filled / std::max(dof, 1)) +
-                             " frames without both segments tracked: angles interpolated");
-    }
-    column += dof;
+  // The refinement starts from this trajectory and, once it moved the structure, finds every
+  // frame's angles again; the notes of gaps are then said of that trajectory instead.
+  std::vector<std::string> notes;
+  out.trajectory = FillTrajectory(frames, skeleton, out.solutions, notes);
+  const bool refine = options.refine && !skeleton.markers.empty();
+  if (!(refine && RefineOnMarkers(frames, options, offsets, out))) {
+    out.messages.insert(out.messages.end(), notes.begin(), notes.end());
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -1,8 +1,15 @@
 #include <gtest/gtest.h>
+#include <humsynth/synth/analysis/skeleton_comparison.h>
+#include <humsynth/synth/framing/segment_fit.h>
 #include <humsynth/synth/model/skeleton_kinematics.h>
+#include <humsynth/synth/synthesis/skeleton_refinement.h>
+#include <humsynth/synth/synthesis/skeleton_synthesis.h>
 #include <humsynth/synth/synthetic/performer.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -233,6 +240,298 @@ TEST(SelectRefinementFrames, SpreadsOverTheFramesThatSeeMostMarkers) {
   EXPECT_EQ(chosen.back(), 99);
   // More frames asked for than qualify: the ones seeing the most, half-hidden ones included.
   EXPECT_EQ(internal::SelectRefinementFrames(visible, usable, angles, 1, 200).size(), 100u);
+}
+
+// ---- On the generated performer -------------------------------------------------------------
+
+struct Capture {
+  Performer performer;
+  SegmentFrames frames;
+};
+
+Capture Generate(PerformerMotion motion, int frames, double noise_mm, double sta_mm_per_rad) {
+  PerformerOptions options;
+  options.motion = motion;
+  options.frames = frames;
+  options.noise_mm = noise_mm;
+  options.sta_mm_per_rad = sta_mm_per_rad;
+  Capture c;
+  c.performer = GeneratePerformer(options);
+  c.frames = FitSegmentFrames(c.performer.markers, c.performer.marker_set);
+  return c;
+}
+
+SynthesisResult Synthesize(const SegmentFrames& frames, bool refine, int refine_frames = 300) {
+  SynthesisOptions options;
+  options.refine = refine;
+  options.refine_frames = refine_frames;
+  return SynthesizeSkeleton(frames, options);
+}
+
+// How close a skeleton is to the truth, summed over its joints (CompareToTruth): centres of S, T
+// and R joints (R: the true centre's distance from the axis line), T centres alone, and the R and
+// T axes in the world at the reference and in the segment each is fixed to.
+struct Closeness {
+  double centres_m = 0.0;
+  double t_centres_m = 0.0;
+  double t_worst_m = 0.0;
+  double axes_world_rad = 0.0;
+  double axes_segment_rad = 0.0;
+};
+
+Closeness CloseTo(const Skeleton& found, const Capture& c) {
+  Closeness out;
+  for (const JointDeviation& d :
+       CompareToTruth(found, c.frames, c.performer.truth, c.performer.true_segments)) {
+    if (d.type == JointType::kRigid) continue;
+    out.centres_m += d.centre_m;
+    if (d.type == JointType::kUniversal) {
+      out.t_centres_m += d.centre_m;
+      out.t_worst_m = std::max(out.t_worst_m, d.centre_m);
+    }
+    for (double a : d.axes_world_rad) out.axes_world_rad += a;
+    for (double a : d.axes_segment_rad) {
+      EXPECT_FALSE(std::isnan(a)) << d.joint;  // every segment is tracked at the reference
+      out.axes_segment_rad += a;
+    }
+  }
+  return out;
+}
+
+std::string Describe(const char* what, const Closeness& c) {
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "%s: centres %.2f mm (T %.2f mm, worst T %.2f mm), axes %.2f° world, %.2f° "
+                "in their segments (sums)",
+                what, 1e3 * c.centres_m, 1e3 * c.t_centres_m, 1e3 * c.t_worst_m,
+                c.axes_world_rad * 180 / M_PI, c.axes_segment_rad * 180 / M_PI);
+  return line;
+}
+
+// The marker rms the refinement reports for a synthesis result.
+double RefinedRms(const SynthesisResult& r) {
+  for (const std::string& m : r.messages) {
+    const std::size_t at = m.find(" refined (");
+    if (m.rfind("refinement on ", 0) == 0 && at != std::string::npos) {
+      return 1e-3 * std::stod(m.substr(m.rfind(", ", at) + 2));
+    }
+  }
+  ADD_FAILURE() << "no refinement message";
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+TEST(RefineSkeleton, NoiseFreePerformerKeepsTheTruth) {
+  const Capture c = Generate(PerformerMotion::kRom, 300, 0.0, 0.0);
+  const SynthesisResult alone = Synthesize(c.frames, false);
+  const RefinementResult r =
+      RefineSkeleton(alone.skeleton, c.frames.markers, alone.trajectory, RefinementOptions{});
+  ASSERT_EQ(r.frames.size(), 300u);
+  ASSERT_EQ(r.joints.size(), 13u);  // every joint but the rigid lumbar
+  // Synthesis recovers the noise-free structure to its solver's tolerance (centres well under
+  // 0.1 mm): refinement has nothing to move, so every centre stays within 0.01 mm of it.
+  for (const JointRefinement& j : r.joints) EXPECT_LE(j.centre_moved_m, 1e-5) << j.joint;
+  for (std::size_t k = 0; k < r.skeleton.joints.size(); ++k) {
+    const SkeletonJoint& joint = r.skeleton.joints[k];
+    if (joint.type == JointType::kRevolute || joint.type == JointType::kRigid) continue;
+    EXPECT_LE((joint.center - alone.skeleton.joints[k].center).norm(), 1e-5) << joint.name;
+  }
+  // And the model's markers meet the captured ones: 0.01 mm rms, a hundredth of the smallest
+  // noise the tests below add.
+  EXPECT_LE(r.rms_after_m, 1e-5);
+  EXPECT_LE(r.rms_after_m, r.rms_before_m + 1e-9);
+}
+
+// rms over every frame and segment of the distance between the model's segment frames (the
+// trajectory's pose times the frame site) and the captured ones: how well the skeleton and the
+// trajectory synthesis gives with it reproduce what they were made from.
+double SegmentTrackingRms(const SynthesisResult& r, const SegmentFrames& frames) {
+  const SkeletonKinematics kinematics(r.skeleton);
+  KinematicState state;
+  double sum = 0.0;
+  int n = 0;
+  for (int f = 0; f < r.trajectory.FrameCount(); ++f) {
+    kinematics.Pose(kinematics.RootDisplacement(r.trajectory.root[f]),
+                    &r.trajectory.angles[f * r.trajectory.hinges.size()], state);
+    for (const auto& [segment, site] : r.skeleton.frame_sites) {
+      const SegmentTrack* track = frames.find(segment);
+      if (!track->tracked[f]) continue;
+      const DualQuaterniond model =
+          state.segments[kinematics.SegmentIndex(segment)].ToDualQuaternion() * site;
+      sum += (model.translation() - track->pose[f].translation()).squaredNorm();
+      ++n;
+    }
+  }
+  return std::sqrt(sum / n);
+}
+
+TEST(RefineSkeleton, NoisyMarkersBringTheStructureCloserThanSynthesisAlone) {
+  HUMSYNTH_SKIP_UNDER_SANITIZERS();
+  constexpr double kDegree = M_PI / 180;
+  for (PerformerMotion motion :
+       {PerformerMotion::kWalk, PerformerMotion::kDance, PerformerMotion::kRom}) {
+    SCOPED_TRACE(std::string(PerformerMotionName(motion)));
+    const Capture c = Generate(motion, 1200, 1.0, 0.0);
+    const SynthesisResult alone = Synthesize(c.frames, false);
+    const SynthesisResult refined = Synthesize(c.frames, true);
+    const Closeness before = CloseTo(alone.skeleton, c);
+    const Closeness after = CloseTo(refined.skeleton, c);
+    SCOPED_TRACE(Describe("synthesis alone", before) + "\n" + Describe("refined", after));
+    // 1 mm noise per coordinate is √3 mm of distance; the frame's poses take up the ~20 % of the
+    // residuals' freedom that 33 unknowns have against ~180 coordinates, leaving ~1.6 mm.
+    EXPECT_LE(RefinedRms(refined), 2.0e-3);
+    EXPECT_LT(after.centres_m, before.centres_m);
+    // The T centres, which synthesis alone can miss by a centimetre where a joint's second
+    // hinge barely moves: at least as close, within the spread of a sum of four centres'
+    // errors between two fits (σ ≈ 0.5 mm each at 1 mm noise, √4·0.5 mm).
+    EXPECT_LE(after.t_centres_m, before.t_centres_m + 1e-3);
+    // Every T centre within 3 mm, synthesis' own accuracy bound for S centres.
+    EXPECT_LE(after.t_worst_m, 3e-3);
+    // The refitted frame sites and the trajectory on the refined structure follow the captured
+    // segment frames more closely over every frame, not just those refined on.
+    EXPECT_LT(SegmentTrackingRms(refined, c.frames), SegmentTrackingRms(alone, c.frames));
+    if (motion == PerformerMotion::kRom) {
+      // The accuracy bounds synthesis meets on rom (skeleton_synthesis_test.cc): S centres within
+      // 3 mm, R and T axes within 1° in their segments. (Walking barely moves the elbows and
+      // wrists, whose axes neither finds to 1° there.)
+      const WorstDeviations worst = Worst(
+          CompareToTruth(refined.skeleton, c.frames, c.performer.truth, c.performer.true_segments));
+      EXPECT_LE(worst.s_centre_m, 3e-3);
+      EXPECT_LE(worst.t_segment_rad, 1.0 * kDegree);
+      EXPECT_LE(worst.r_segment_rad, 1.0 * kDegree);
+    }
+    if (motion == PerformerMotion::kWalk) {
+      // Walking barely moves the elbows' and knees' second hinges: synthesis alone misses a knee
+      // centre by 10 mm and its axes by degrees; the markers of the whole leg pin them.
+      EXPECT_GT(before.t_worst_m, 5e-3);
+      EXPECT_LT(after.t_centres_m, 0.5 * before.t_centres_m);
+      EXPECT_LT(after.axes_world_rad, 0.75 * before.axes_world_rad);
+      EXPECT_LT(after.axes_segment_rad, 0.75 * before.axes_segment_rad);
+    }
+  }
+}
+
+TEST(RefineSkeleton, OnTheFramesSynthesisUsesItsAxesAreCloser) {
+  HUMSYNTH_SKIP_UNDER_SANITIZERS();
+  // Dance and rom move every hinge far, so synthesis alone, fitted on all 1,200 frames, finds
+  // the axes in their segments to 0.1° or so; refinement on its default 300 frames sees a
+  // quarter of that motion and lands 1.5–2× further (measured 1.0° → 2.0° and 1.1° → 1.8° summed
+  // over the 12 axes). On the same 1,200 frames, the bundle is the closer.
+  for (PerformerMotion motion : {PerformerMotion::kDance, PerformerMotion::kRom}) {
+    SCOPED_TRACE(std::string(PerformerMotionName(motion)));
+    const Capture c = Generate(motion, 1200, 1.0, 0.0);
+    const SynthesisResult alone = Synthesize(c.frames, false);
+    const SynthesisResult refined = Synthesize(c.frames, true, 1200);
+    const Closeness before = CloseTo(alone.skeleton, c);
+    const Closeness after = CloseTo(refined.skeleton, c);
+    SCOPED_TRACE(Describe("synthesis alone", before) + "\n" + Describe("refined", after));
+    EXPECT_LT(after.centres_m, before.centres_m);
+    EXPECT_LT(after.t_centres_m, before.t_centres_m);
+    EXPECT_LT(after.axes_segment_rad, before.axes_segment_rad);
+    // In the world at the reference both carry the reference frame's own noise (about 1° on a
+    // small cluster at 1 mm, docs/synthesis.md), which neither can average down: not further than
+    // synthesis by more than a tenth of it over the 12 axes.
+    EXPECT_LE(after.axes_world_rad, before.axes_world_rad + 0.1 * M_PI / 180);
+  }
+}
+
+TEST(RefineSkeleton, SoftTissueArtefactGivesTheTruthCloserThanSynthesisAlone) {
+  HUMSYNTH_SKIP_UNDER_SANITIZERS();
+  // 1 mm noise and markers sliding 5 mm per radian of their segment's proximal joint: the
+  // artefact drags each cluster's frame, which the per-joint fit takes for joint motion; the
+  // bundle weighs each marker on its own through the whole chain.
+  for (PerformerMotion motion :
+       {PerformerMotion::kWalk, PerformerMotion::kDance, PerformerMotion::kRom}) {
+    SCOPED_TRACE(std::string(PerformerMotionName(motion)));
+    const Capture c = Generate(motion, 1200, 1.0, 5.0);
+    const SynthesisResult alone = Synthesize(c.frames, false);
+    const SynthesisResult refined = Synthesize(c.frames, true);
+    const Closeness before = CloseTo(alone.skeleton, c);
+    const Closeness after = CloseTo(refined.skeleton, c);
+    SCOPED_TRACE(Describe("synthesis alone", before) + "\n" + Describe("refined", after));
+    EXPECT_LT(after.centres_m, before.centres_m);
+    EXPECT_LT(after.t_centres_m, before.t_centres_m);
+    EXPECT_LT(after.axes_world_rad, before.axes_world_rad);
+    EXPECT_LT(after.axes_segment_rad, before.axes_segment_rad);
+  }
+}
+
+TEST(RefineSkeleton, WithoutMarkersTheSkeletonComesBackAsItWas) {
+  PerformerOptions options;
+  options.frames = 60;
+  const Performer p = GeneratePerformer(options);
+  // Segment poses alone (the true segment frames carry no markers): nothing to refine on.
+  const SynthesisResult r = SynthesizeSkeleton(p.true_segments);
+  ASSERT_TRUE(r.skeleton.markers.empty());
+  for (const std::string& m : r.messages) EXPECT_EQ(m.find("refine"), std::string::npos) << m;
+  const RefinementResult refined =
+      RefineSkeleton(r.skeleton, WorldMarkers{}, r.trajectory, RefinementOptions{});
+  EXPECT_TRUE(refined.frames.empty());
+  ASSERT_EQ(refined.messages.size(), 1u);
+  EXPECT_NE(refined.messages[0].find("left out"), std::string::npos) << refined.messages[0];
+  ASSERT_EQ(refined.skeleton.joints.size(), r.skeleton.joints.size());
+  for (std::size_t k = 0; k < r.skeleton.joints.size(); ++k) {
+    EXPECT_EQ(refined.skeleton.joints[k].center, r.skeleton.joints[k].center);
+  }
+}
+
+TEST(SynthesizeSkeleton, RefinesOnTheMarkersUnlessToldNotTo) {
+  const Capture c = Generate(PerformerMotion::kRom, 240, 1.0, 0.0);
+  const SynthesisResult alone = Synthesize(c.frames, false);
+  const SynthesisResult refined = Synthesize(c.frames, true, 100);
+  // Left out, the skeleton is the per-joint synthesis as it solved each joint.
+  for (std::size_t k = 0; k < alone.skeleton.joints.size(); ++k) {
+    EXPECT_EQ(alone.skeleton.joints[k].center, alone.solutions[k].joint.center);
+  }
+  for (const std::string& m : alone.messages) EXPECT_EQ(m.find("refine"), std::string::npos) << m;
+  // Refined: a line per joint that has a structure to move, and the marker rms before and after.
+  int joints = 0, summaries = 0;
+  for (const std::string& m : refined.messages) {
+    joints += m.find(": refined on the markers: ") != std::string::npos;
+    summaries += m.rfind("refinement on 100 frames: marker rms ", 0) == 0;
+  }
+  EXPECT_EQ(joints, 13);
+  EXPECT_EQ(summaries, 1);
+  EXPECT_LE(RefinedRms(refined), 2.0e-3);  // √3 mm of noise less what the poses take (above)
+  // The same joints, hinges and frames; the structure moved, by no more than the noise can move
+  // it (a few mm; a centimetre is a bad fit).
+  ASSERT_EQ(refined.skeleton.joints.size(), alone.skeleton.joints.size());
+  EXPECT_EQ(refined.trajectory.hinges, alone.trajectory.hinges);
+  EXPECT_EQ(refined.trajectory.FrameCount(), 240);
+  double moved = 0.0;
+  for (std::size_t k = 0; k < alone.skeleton.joints.size(); ++k) {
+    const double d = (refined.skeleton.joints[k].center - alone.skeleton.joints[k].center).norm();
+    if (refined.skeleton.joints[k].type == JointType::kRigid) {
+      EXPECT_EQ(d, 0.0) << alone.skeleton.joints[k].name;
+    }
+    moved = std::max(moved, d);
+  }
+  EXPECT_GT(moved, 1e-5);
+  EXPECT_LT(moved, 1e-2);
+  // Every marker still on its segment, its place recomputed from the refined body origin.
+  ASSERT_EQ(refined.skeleton.markers.size(), alone.skeleton.markers.size());
+  for (const SkeletonMarker& m : refined.skeleton.markers)
+    EXPECT_LE(m.local.norm(), 0.6) << m.label;
+}
+
+TEST(RefinementOptions, RejectsTooFewFramesAndBadWeights) {
+  RefinementOptions options;
+  options.frames = 5;
+  EXPECT_TRUE(testing::ThrowsInputErrorWith([&] { options.Validate(); }, {"frames", "5"}));
+  options = RefinementOptions{};
+  options.robust_scale_m = 0.0;
+  EXPECT_TRUE(testing::ThrowsInputErrorWith([&] { options.Validate(); }, {"robust scale"}));
+  options = RefinementOptions{};
+  options.prior_m_per_unit = -1.0;
+  EXPECT_TRUE(testing::ThrowsInputErrorWith([&] { options.Validate(); }, {"prior"}));
+  options = RefinementOptions{};
+  options.max_iterations = 0;
+  EXPECT_TRUE(testing::ThrowsInputErrorWith([&] { options.Validate(); }, {"iterations"}));
+  // Before minutes of synthesis, not after.
+  SynthesisOptions synthesis;
+  synthesis.refine_frames = 3;
+  EXPECT_TRUE(testing::ThrowsInputErrorWith([&] { synthesis.Validate(); }, {"frames", "3"}));
+  synthesis.refine = false;
+  EXPECT_NO_THROW(synthesis.Validate());
 }
 
 }  // namespace

@@ -69,7 +69,11 @@ TEST(SynthesizeSkeleton, NoisyRangeOfMotionMeetsTheAccuracyBounds) {
   options.noise_mm = 1.0;
   const Performer p = GeneratePerformer(options);
   const SegmentFrames frames = FitSegmentFrames(p.markers, p.marker_set);
-  const WorstDeviations ours = WorstOf(SynthesizeSkeleton(frames), frames, p);
+  // The per-joint synthesis' model against the paper's, both before refinement on the markers
+  // (skeleton_refinement_test.cc), which takes either to the same bundle optimum.
+  SynthesisOptions per_joint;
+  per_joint.refine = false;
+  const WorstDeviations ours = WorstOf(SynthesizeSkeleton(frames, per_joint), frames, p);
   constexpr double kDegree = M_PI / 180;
   EXPECT_LE(ours.s_centre_m, 3e-3);
   EXPECT_LE(ours.t_segment_rad, 1.0 * kDegree);
@@ -77,7 +81,7 @@ TEST(SynthesizeSkeleton, NoisyRangeOfMotionMeetsTheAccuracyBounds) {
   EXPECT_LE(ours.t_world_rad, 1.5 * kDegree);
   EXPECT_LE(ours.r_world_rad, 1.5 * kDegree);
   // The paper's model on the same frames: the reference frame's noise bends its structure.
-  SynthesisOptions paper;
+  SynthesisOptions paper = per_joint;
   paper.joint.child_offset = false;
   const WorstDeviations theirs = WorstOf(SynthesizeSkeleton(frames, paper), frames, p);
   EXPECT_GT(theirs.t_world_rad, ours.t_world_rad);

@@ -9,6 +9,7 @@
 #include <humsynth/synth/model/topology.h>
 #include <humsynth/synth/model/trajectory.h>
 #include <humsynth/synth/synthesis/joint_synthesis.h>
+#include <humsynth/synth/synthesis/skeleton_refinement.h>
 
 #include <map>
 #include <string>
@@ -38,6 +39,12 @@ struct SynthesisOptions {
   /// interleaved subsets of the selected frames and average the solutions; the spread between
   /// them is reported.
   int repeats = 1;
+  /// After the per-joint synthesis, refine the whole skeleton on the captured markers
+  /// (skeleton_refinement.h) when it has any: every joint's structure and every marker's place
+  /// fitted at once, on `refine_frames` well-spread frames. false keeps the paper's synthesis as
+  /// it is.
+  bool refine = true;
+  int refine_frames = RefinementOptions{}.frames;
 
   /// Throws InputError naming the bad option.
   void Validate() const;
@@ -46,8 +53,10 @@ struct SynthesisOptions {
 struct SynthesisResult {
   Skeleton skeleton;
   Trajectory trajectory;
-  std::vector<JointSolution> solutions;  ///< one per joint in skeleton.joints
-  /// Plain words: joints left out and why, frames interpolated.
+  /// One per joint in skeleton.joints: the per-joint synthesis as it solved each joint, before
+  /// any refinement (the skeleton's joints and the trajectory are the refined ones).
+  std::vector<JointSolution> solutions;
+  /// Plain words: joints left out and why, frames interpolated, what refinement moved.
   std::vector<std::string> messages;
   double seconds = 0.0;
 };
@@ -56,7 +65,9 @@ struct SynthesisResult {
 /// (the pelvis is the root; chains whose segments are missing are left out with a message, never
 /// invented). The trajectory covers every capture frame: angles where the joint's segments were
 /// tracked, linear interpolation across gaps (counted in the messages), the root pose NaN where
-/// the pelvis is untracked. Throws InputError when the pelvis is not tracked at all.
+/// the pelvis is untracked. With SynthesisOptions::refine and markers on the skeleton, the
+/// skeleton is refined on them and every frame's angles are found again on the refined
+/// structure. Throws InputError when the pelvis is not tracked at all.
 SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames,
                                    const SynthesisOptions& options = {});
 
