@@ -15,6 +15,8 @@ humsynth_add_benchmark(c3d_bench SOURCES c3d_bench.cc LIBS humsynth::synth)
 humsynth_add_benchmark(synthesis_bench SOURCES synthesis_bench.cc
                        LIBS humsynth::synth Ceres::ceres humsynth_process)
 
+humsynth_add_benchmark(refinement_bench SOURCES refinement_bench.cc LIBS humsynth::synth)
+
 humsynth_add_benchmark(replay_bench SOURCES replay_bench.cc LIBS humsynth::sim)
 
 # The paper's study (Fig. 6, Fig. 7 and its claims) on generated and real captures: a plain program.
