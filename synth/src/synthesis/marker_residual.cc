@@ -110,38 +110,15 @@ int RefinementModel::SegmentIndex(std::string_view name) const {
   return -1;
 }
 
-double CauchyRootScale(double s, double scale, double* derivative) {
-  if (!(scale > 0)) {
-    *derivative = 0.0;
-    return 1.0;
-  }
-  // h(s) = ρ(s)/s = log(1 + u)/u with u = s/a²; below u = 1e-4 its series to u² is exact to
-  // double precision, and keeps h'(s) free of the cancellation of (ρ'·s − ρ)/s².
-  const double a2 = scale * scale;
-  const double u = s / a2;
-  double h, dh;
-  if (u < 1e-4) {
-    h = 1.0 - u / 2 + u * u / 3;
-    dh = (-0.5 + 2.0 * u / 3) / a2;
-  } else {
-    h = std::log1p(u) / u;
-    dh = (1.0 / (1.0 + u) - h) / s;
-  }
-  const double g = std::sqrt(h);
-  *derivative = dh / (2 * g);
-  return g;
-}
-
 SegmentMarkersResidual::SegmentMarkersResidual(const RefinementModel& model, int segment,
                                                int markers, const Eigen::Matrix3d& root_start,
-                                               std::vector<Seen> seen, double robust_scale_m)
+                                               std::vector<Seen> seen)
     : model_(model),
       segment_(segment),
       limb_(model.LimbOf(segment)),
       markers_(markers),
       root_start_(root_start),
-      seen_(std::move(seen)),
-      robust_scale_m_(robust_scale_m) {
+      seen_(std::move(seen)) {
   if (seen_.empty() || seen_.size() > kMostMarkers) {
     throw std::invalid_argument("SegmentMarkersResidual: 1 to 16 markers, got " +
                                 std::to_string(seen_.size()));
@@ -198,18 +175,11 @@ bool SegmentMarkersResidual::Evaluate(double const* const* parameters, double* r
     rotation = rotation * turn;
   }
 
-  // Each marker's distance r, and the factor of the Cauchy loss: r̃ = g(|r|²)·r, so that ½|r̃|²
-  // is ½ρ(|r|²), and dr̃ = (g·I + 2g'·r·rᵀ)·dr.
   std::array<Eigen::Vector3d, kMostMarkers> points;
-  std::array<Eigen::Matrix3d, kMostMarkers> robust;
   for (std::size_t m = 0; m < seen_.size(); ++m) {
     const Eigen::Map<const Eigen::Vector3d> p_ref(parameters[marker_block] + 3 * seen_[m].slot);
     points[m] = rotation * p_ref + translation;
-    const Eigen::Vector3d r = points[m] - seen_[m].captured;
-    double dg;
-    const double g = CauchyRootScale(r.squaredNorm(), robust_scale_m_, &dg);
-    Eigen::Map<Eigen::Vector3d>(residuals + 3 * m) = g * r;
-    robust[m] = g * Eigen::Matrix3d::Identity() + 2 * dg * r * r.transpose();
+    Eigen::Map<Eigen::Vector3d>(residuals + 3 * m) = points[m] - seen_[m].captured;
   }
   if (!jacobians) return true;
 
@@ -217,8 +187,8 @@ bool SegmentMarkersResidual::Evaluate(double const* const* parameters, double* r
     Eigen::Map<Rows> d(jacobians[0], rows, 6);
     const Eigen::Matrix3d left = LeftJacobian(omega);
     for (std::size_t m = 0; m < seen_.size(); ++m) {
-      d.block<3, 3>(3 * m, 0) = robust[m] * (-Skew(points[m] - root_t) * left);
-      d.block<3, 3>(3 * m, 3) = robust[m];
+      d.block<3, 3>(3 * m, 0) = -Skew(points[m] - root_t) * left;
+      d.block<3, 3>(3 * m, 3).setIdentity();
     }
   }
   if (limb_ >= 0 && jacobians[1]) {
@@ -231,8 +201,7 @@ bool SegmentMarkersResidual::Evaluate(double const* const* parameters, double* r
       const Eigen::Vector3d pivot = at.parent_rotation * at.centre + at.parent_translation;
       for (std::size_t k = 0; k < link.axes.size(); ++k) {
         for (std::size_t m = 0; m < seen_.size(); ++m) {
-          d.block<3, 1>(3 * m, link.limb_offset + k) =
-              robust[m] * at.hinge_axes[k].cross(points[m] - pivot);
+          d.block<3, 1>(3 * m, link.limb_offset + k) = at.hinge_axes[k].cross(points[m] - pivot);
         }
       }
     }
@@ -241,7 +210,7 @@ bool SegmentMarkersResidual::Evaluate(double const* const* parameters, double* r
     Eigen::Map<Rows> d(jacobians[marker_block], rows, 3 * markers_);
     d.setZero();
     for (std::size_t m = 0; m < seen_.size(); ++m) {
-      d.block<3, 3>(3 * m, 3 * seen_[m].slot) = robust[m] * rotation;
+      d.block<3, 3>(3 * m, 3 * seen_[m].slot) = rotation;
     }
   }
   for (std::size_t i = 0; i < chain.size(); ++i) {
@@ -253,7 +222,7 @@ bool SegmentMarkersResidual::Evaluate(double const* const* parameters, double* r
     const Eigen::Matrix3d left =
         link.type == JointType::kSpherical ? Eigen::Matrix3d::Zero() : LeftJacobian(at.phi);
     for (std::size_t m = 0; m < seen_.size(); ++m) {
-      d.block<3, 3>(3 * m, 0) = robust[m] * centre;
+      d.block<3, 3>(3 * m, 0) = centre;
       if (link.type == JointType::kSpherical) continue;
       // The point before this joint acts, x, relative to the centre: R_J·(x − c) is where the
       // joint puts it, R_parentᵀ·(p − t_parent) − c.
@@ -261,7 +230,7 @@ bool SegmentMarkersResidual::Evaluate(double const* const* parameters, double* r
           at.parent_rotation.transpose() * (points[m] - at.parent_translation) - at.centre;
       const Eigen::Vector3d before = at.rotation.transpose() * moved;
       d.block<3, 3>(3 * m, 3) =
-          robust[m] * at.parent_rotation * (at.rotation * Skew(before) - Skew(moved)) * left;
+          at.parent_rotation * (at.rotation * Skew(before) - Skew(moved)) * left;
     }
   }
   return true;

@@ -1,3 +1,4 @@
+#include <ceres/loss_function.h>
 #include <ceres/normal_prior.h>
 #include <ceres/ordered_groups.h>
 #include <ceres/problem.h>
@@ -162,15 +163,15 @@ void StartStructure(const Skeleton& start, const RefinementModel& model,
   }
 }
 
-// Adds one residual per segment each frame used sees markers of, and the priors; returns the
-// ordering that eliminates the limbs' angles first. The reference frame stays at the reference
+// Adds one residual per marker each frame used sees, and the priors; returns the ordering that
+// eliminates the limbs' angles first. The reference frame stays at the reference
 // configuration: that fixes every gauge of the structure (the whole body's rigid motion, each
 // segment's turn about its joint against the angles) to the body as the reference frame shows
 // it, which is what "the world at the reference configuration" means.
 std::shared_ptr<ceres::ParameterBlockOrdering> BuildProblem(
     const RefinementModel& model, const WorldMarkers& markers,
-    const std::vector<TrackedMarker>& tracked, const RefinementOptions& options, Unknowns& x,
-    ceres::Problem& problem) {
+    const std::vector<TrackedMarker>& tracked, const RefinementOptions& options,
+    ceres::LossFunction* loss, Unknowns& x, ceres::Problem& problem) {
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   const double w = options.prior_m_per_unit;
   std::vector<double*> blocks;
@@ -194,10 +195,15 @@ std::shared_ptr<ceres::ParameterBlockOrdering> BuildProblem(
       for (std::vector<SegmentMarkersResidual::Seen>& seen :
            SeenIn(markers, tracked, x.frames[k], segment)) {
         ResidualBlocks(model, segment, ki, x, blocks);
-        problem.AddResidualBlock(
-            new SegmentMarkersResidual(model, segment, x.segment_markers[segment], x.root_start[k],
-                                       std::move(seen), options.robust_scale_m),
-            nullptr, blocks);
+        // One residual per marker, so that each has its own loss: a marker that swaps labels
+        // or slides pulls far less than one where it should be, and its segment's others not
+        // at all.
+        for (const SegmentMarkersResidual::Seen& marker : seen) {
+          problem.AddResidualBlock(
+              new SegmentMarkersResidual(model, segment, x.segment_markers[segment],
+                                         x.root_start[k], {marker}),
+              loss, blocks);
+        }
       }
     }
     if (ki == x.pinned) {
@@ -234,7 +240,7 @@ double MarkerRms(const RefinementModel& model, const WorldMarkers& markers,
            SeenIn(markers, tracked, x.frames[k], segment)) {
         ResidualBlocks(model, segment, static_cast<int>(k), x, blocks);
         const SegmentMarkersResidual plain(model, segment, x.segment_markers[segment],
-                                           x.root_start[k], std::move(seen), 0.0);
+                                           x.root_start[k], std::move(seen));
         r.resize(plain.num_residuals());
         plain.Evaluate(blocks.data(), r.data(), nullptr);
         for (double v : r) sum += v * v;
@@ -314,9 +320,12 @@ void Finish(const Skeleton& start, const SkeletonKinematics& kinematics,
 void SolveBundle(const RefinementModel& model, const WorldMarkers& markers,
                  const std::vector<TrackedMarker>& tracked, const RefinementOptions& options,
                  Unknowns& x, RefinementResult& out) {
-  ceres::Problem problem;
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  ceres::CauchyLoss loss(options.robust_scale_m);
   const std::shared_ptr<ceres::ParameterBlockOrdering> ordering =
-      BuildProblem(model, markers, tracked, options, x, problem);
+      BuildProblem(model, markers, tracked, options, &loss, x, problem);
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_SCHUR;
   solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;

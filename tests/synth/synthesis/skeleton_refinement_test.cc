@@ -121,7 +121,7 @@ TEST(SegmentMarkersResidual, IsTheSkeletonsForwardKinematicsAtTheStart) {
     // The third and second markers seen, plain distances from the origin: the model's markers.
     const SegmentMarkersResidual residual(
         model, segment, 3, root.rotation,
-        {{2, Eigen::Vector3d::Zero()}, {1, Eigen::Vector3d::Zero()}}, 0.0);
+        {{2, Eigen::Vector3d::Zero()}, {1, Eigen::Vector3d::Zero()}});
     Eigen::Matrix<double, 6, 1> r;
     ASSERT_EQ(residual.num_residuals(), 6);
     ASSERT_TRUE(residual.Evaluate(Blocks(p).data(), r.data(), nullptr));
@@ -142,82 +142,45 @@ TEST(SegmentMarkersResidual, JacobiansMatchCentralDifferences) {
   testing::Sampler sampler(5);
   const Eigen::Matrix3d root_start =
       Eigen::AngleAxisd(-0.6, Eigen::Vector3d(0.3, 1, 0.2).normalized()).matrix();
-  for (double scale : {0.0, 0.02}) {
-    for (const char* name : {"hand_l", "hand_r", "foot_l", "foot_r", "head", "thorax"}) {
-      SCOPED_TRACE(std::string(name) + " scale " + std::to_string(scale));
-      const int segment = model.SegmentIndex(name);
-      Point p = RandomPoint(model, skeleton, segment, sampler);
-      std::vector<double*> blocks = Blocks(p);
-      // Captured where the loss is near its quadratic start (1 cm from the model's marker) and
-      // far out on its tail (0.5 m): both branches of the robust factor.
-      const SegmentMarkersResidual plain(
-          model, segment, 3, root_start,
-          {{0, Eigen::Vector3d::Zero()}, {2, Eigen::Vector3d::Zero()}}, 0.0);
-      Eigen::Matrix<double, 6, 1> at;
-      plain.Evaluate(blocks.data(), at.data(), nullptr);
-      const SegmentMarkersResidual residual(model, segment, 3, root_start,
-                                            {{0, at.head<3>() + 0.01 * sampler.UnitVector()},
-                                             {2, at.tail<3>() + 0.5 * sampler.UnitVector()}},
-                                            scale);
-      const std::vector<int32_t>& sizes = residual.parameter_block_sizes();
-      ASSERT_EQ(sizes.size(), blocks.size());
-      const int rows = residual.num_residuals();
-      std::vector<std::vector<double>> jacobians(sizes.size());
-      std::vector<double*> pointers;
-      for (std::size_t b = 0; b < sizes.size(); ++b) {
-        jacobians[b].assign(rows * sizes[b], 0.0);
-        pointers.push_back(jacobians[b].data());
-      }
-      Eigen::VectorXd r(rows);
-      ASSERT_TRUE(residual.Evaluate(blocks.data(), r.data(), pointers.data()));
-      // Central differences: truncation h²/6·|r'''| ≈ 1e-13 on metre lengths and radian angles,
-      // rounding ε·|r|/h ≈ 1e-10 for h = 1e-6; 1e-8 is well above both and far below any
-      // derivative term (each is O(0.01–1)).
-      const double h = 1e-6;
-      for (std::size_t b = 0; b < sizes.size(); ++b) {
-        for (int c = 0; c < sizes[b]; ++c) {
-          const double keep = blocks[b][c];
-          Eigen::VectorXd plus(rows), minus(rows);
-          blocks[b][c] = keep + h;
-          residual.Evaluate(blocks.data(), plus.data(), nullptr);
-          blocks[b][c] = keep - h;
-          residual.Evaluate(blocks.data(), minus.data(), nullptr);
-          blocks[b][c] = keep;
-          const Eigen::VectorXd numeric = (plus - minus) / (2 * h);
-          Eigen::VectorXd analytic(rows);
-          for (int row = 0; row < rows; ++row) analytic[row] = jacobians[b][row * sizes[b] + c];
-          EXPECT_LE((numeric - analytic).norm(), 1e-8) << "block " << b << " column " << c;
-        }
+  for (const char* name : {"hand_l", "hand_r", "foot_l", "foot_r", "head", "thorax"}) {
+    SCOPED_TRACE(name);
+    const int segment = model.SegmentIndex(name);
+    Point p = RandomPoint(model, skeleton, segment, sampler);
+    std::vector<double*> blocks = Blocks(p);
+    // The first and third of the segment's three markers seen.
+    const SegmentMarkersResidual residual(model, segment, 3, root_start,
+                                          {{0, sampler.Vector(1.0)}, {2, sampler.Vector(1.0)}});
+    const std::vector<int32_t>& sizes = residual.parameter_block_sizes();
+    ASSERT_EQ(sizes.size(), blocks.size());
+    const int rows = residual.num_residuals();
+    std::vector<std::vector<double>> jacobians(sizes.size());
+    std::vector<double*> pointers;
+    for (std::size_t b = 0; b < sizes.size(); ++b) {
+      jacobians[b].assign(rows * sizes[b], 0.0);
+      pointers.push_back(jacobians[b].data());
+    }
+    Eigen::VectorXd r(rows);
+    ASSERT_TRUE(residual.Evaluate(blocks.data(), r.data(), pointers.data()));
+    // Central differences: truncation h²/6·|r'''| ≈ 1e-13 on metre lengths and radian angles,
+    // rounding ε·|r|/h ≈ 1e-10 for h = 1e-6; 1e-8 is well above both and far below any
+    // derivative term (each is O(0.01–1)).
+    const double h = 1e-6;
+    for (std::size_t b = 0; b < sizes.size(); ++b) {
+      for (int c = 0; c < sizes[b]; ++c) {
+        const double keep = blocks[b][c];
+        Eigen::VectorXd plus(rows), minus(rows);
+        blocks[b][c] = keep + h;
+        residual.Evaluate(blocks.data(), plus.data(), nullptr);
+        blocks[b][c] = keep - h;
+        residual.Evaluate(blocks.data(), minus.data(), nullptr);
+        blocks[b][c] = keep;
+        const Eigen::VectorXd numeric = (plus - minus) / (2 * h);
+        Eigen::VectorXd analytic(rows);
+        for (int row = 0; row < rows; ++row) analytic[row] = jacobians[b][row * sizes[b] + c];
+        EXPECT_LE((numeric - analytic).norm(), 1e-8) << "block " << b << " column " << c;
       }
     }
   }
-}
-
-TEST(CauchyRootScale, CarriesTheCauchyLossAndItsDerivative) {
-  const double a = 0.02;
-  // Either side of the series' end (u = s/a² = 1e-4, s = 4e-8), and far out on the tail.
-  for (double s : {0.0, 1e-14, 1e-9, 3.9e-8, 4.1e-8, 1e-6, 4e-4, 0.25}) {
-    SCOPED_TRACE(s);
-    double dg;
-    const double g = internal::CauchyRootScale(s, a, &dg);
-    // ½|g·r|² = ½ρ(s), ρ(s) = a²·log(1 + s/a²); relative 1e-12 is double precision after a log.
-    EXPECT_NEAR(g * g * s, a * a * std::log1p(s / (a * a)), 1e-12 * s);
-    // g' against a central difference of relative step 1e-4 (truncation ~1e-8 relative) where
-    // g itself changes by far more than its rounding; near 0, against its limit −1/(4a²)
-    // (g ≈ 1 − s/(4a²)), which it meets to O(s/a²) ≤ 3e-6 relative there.
-    if (s < 1e-9) {
-      EXPECT_NEAR(dg, -1 / (4 * a * a), 1e-5 / (4 * a * a));
-    } else {
-      double unused;
-      const double numeric = (internal::CauchyRootScale(s * (1 + 1e-4), a, &unused) -
-                              internal::CauchyRootScale(s * (1 - 1e-4), a, &unused)) /
-                             (2e-4 * s);
-      EXPECT_NEAR(dg, numeric, 1e-6 * std::abs(numeric) + 1e-9);
-    }
-  }
-  double dg;
-  EXPECT_EQ(internal::CauchyRootScale(0.3, 0.0, &dg), 1.0);
-  EXPECT_EQ(dg, 0.0);
 }
 
 TEST(SelectRefinementFrames, SpreadsOverTheFramesThatSeeMostMarkers) {

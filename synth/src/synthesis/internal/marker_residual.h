@@ -1,7 +1,7 @@
 #pragma once
 
-// The skeleton refinement's residuals: the captured markers of one segment in one frame against
-// the model's, D_s(f)(p_ref) − captured, with their derivatives in closed form in every unknown
+// The skeleton refinement's residuals: captured markers of one segment in one frame against the
+// model's, D_s(f)(p_ref) − captured, with their derivatives in closed form in every unknown
 // they depend on: the frame's root and hinge angles, the markers' reference positions and the
 // structure (centre, and the turn of the axis set) of every joint between the root and the
 // segment; and the frames the refinement fits. Tested against central differences
@@ -77,19 +77,13 @@ class RefinementModel {
   int hinge_count_ = 0;
 };
 
-/// The factor g(s) = sqrt(ρ(s)/s) of the Cauchy loss ρ(s) = a²·log(1 + s/a²) of scale `scale`
-/// (a), for a squared distance s, and its derivative g'(s): g·r carries ρ in its square. 1 and 0
-/// when `scale` is not positive (no loss).
-double CauchyRootScale(double s, double scale, double* derivative);
-
-/// The distances D_s(f)(p_ref) − captured of the markers of segment `segment` one frame sees,
-/// each under the marker fit's Cauchy loss: r̃ = g(|r|²)·r (CauchyRootScale), so ½|r̃|² is the
-/// loss of that one marker, however many the frame sees. Parameter blocks: the frame's root
-/// [ω, t] (6), the angles of the segment's limb (LimbHinges; absent when LimbOf(segment) is −1),
-/// the reference positions of all the segment's `markers` markers (3 each), then one block per
-/// joint of model.Chain(segment) in that order (JointBlockSize). One residual per segment and
-/// frame computes the chain once for all its markers, and one block for the segment's markers
-/// gives Ceres' Schur complement a few large cells per frame instead of many small ones.
+/// The distances D_s(f)(p_ref) − captured of the markers of segment `segment` one frame sees.
+/// Parameter blocks: the frame's root [ω, t] (6), the angles of the segment's limb (LimbHinges;
+/// absent when LimbOf(segment) is −1), the reference positions of all the segment's `markers`
+/// markers (3 each), then one block per joint of model.Chain(segment) in that order
+/// (JointBlockSize). One block for all of a segment's markers gives Ceres' Schur complement a few
+/// large cells per frame instead of many small ones. The refinement gives each marker a residual
+/// of its own (so each has its own robust loss); its rms takes a segment's markers at once.
 /// `root_start` is R0, the root's rotation the frame's ω turns. The model must outlive the
 /// residual.
 class SegmentMarkersResidual final : public ceres::CostFunction {
@@ -100,10 +94,9 @@ class SegmentMarkersResidual final : public ceres::CostFunction {
   };
   static constexpr int kMostMarkers = 16;  ///< per segment
 
-  /// `seen`: 1 to kMostMarkers markers. `robust_scale_m` ≤ 0: plain distances.
+  /// `seen`: 1 to kMostMarkers markers.
   SegmentMarkersResidual(const RefinementModel& model, int segment, int markers,
-                         const Eigen::Matrix3d& root_start, std::vector<Seen> seen,
-                         double robust_scale_m);
+                         const Eigen::Matrix3d& root_start, std::vector<Seen> seen);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
@@ -114,7 +107,6 @@ class SegmentMarkersResidual final : public ceres::CostFunction {
   int markers_;
   Eigen::Matrix3d root_start_;
   std::vector<Seen> seen_;
-  double robust_scale_m_;
 };
 
 /// Frames for the refinement: `first` (when it is usable; else the usable frame that sees the

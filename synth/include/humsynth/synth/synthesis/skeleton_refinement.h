@@ -40,7 +40,11 @@ struct RefinementOptions {
   /// distance per metre or radian: far below what any marker seen in a few frames says, enough to
   /// hold what none does.
   double prior_m_per_unit = 1e-4;
-  /// Levenberg–Marquardt iterations at most: the synthesis starts it close, so a handful do.
+  /// Levenberg–Marquardt iterations at most, for the poses alone and then for everything; each
+  /// stops earlier once a step is under a tenth of the unknowns' σ. The synthesis starts it
+  /// close: 3–5 steps do at 1 mm noise, except along directions the motion barely determines (a
+  /// walk's elbow axes), where LM creeps by fractions of their σ a step; soft-tissue artefact
+  /// takes a few more.
   int max_iterations = 10;
 
   /// Throws InputError naming the bad option.
