@@ -161,7 +161,11 @@ CaseResult Analyse(const std::string& name, bool real, const hs::SegmentFrames& 
   CaseResult out;
   out.name = name;
   out.real = real;
-  const hs::SynthesisResult result = hs::SynthesizeSkeleton(frames);
+  // The paper's method: every joint from its two segments' frames, without the refinement on
+  // the markers that follows it by default.
+  hs::SynthesisOptions per_joint;
+  per_joint.refine = false;
+  const hs::SynthesisResult result = hs::SynthesizeSkeleton(frames, per_joint);
   for (std::size_t i = 0; i < result.skeleton.joints.size(); ++i) {
     const hs::SkeletonJoint& j = result.skeleton.joints[i];
     const hs::JointSolution& s = result.solutions[i];
@@ -686,8 +690,8 @@ int main(int argc, char** argv) {
   Report report;
   report.Text("# humsynth: the paper's study (Sect. V, Fig. 6 and 7) reproduced\n");
   report.Text(
-      "Whole skeleton per case: SynthesizeSkeleton with default options (hierarchical, Ceres LM "
-      "per joint, local origin, paper's metric). 'mean eps' = the paper's 8-component error "
+      "Whole skeleton per case: SynthesizeSkeleton with default options but no refinement on "
+      "the markers (hierarchical, Ceres LM per joint, local origin, paper's metric). 'mean eps' = the paper's 8-component error "
       "averaged over frames; pos/rot = RMS over frames at the child segment's origin; ms/joint = "
       "SolveJoint's time (structure and all frames' angles), one core.");
   const std::vector<CaseResult> cases = RunCases(options, report);

@@ -62,8 +62,12 @@ int main(int argc, char** argv) {
     options.seed = seed;
     const hs::Performer p = hs::GeneratePerformer(options);
     const hs::SegmentFrames frames = hs::FitSegmentFrames(p.markers, p.marker_set);
-    const hs::WorstDeviations ours = Compare(hs::SynthesizeSkeleton(frames), frames, p);
-    hs::SynthesisOptions paper;
+    // The per-joint synthesis' two models; refinement on the markers takes either to the same
+    // bundle optimum, so both are compared before it.
+    hs::SynthesisOptions per_joint;
+    per_joint.refine = false;
+    const hs::WorstDeviations ours = Compare(hs::SynthesizeSkeleton(frames, per_joint), frames, p);
+    hs::SynthesisOptions paper = per_joint;
     paper.joint.child_offset = false;
     const hs::WorstDeviations theirs = Compare(hs::SynthesizeSkeleton(frames, paper), frames, p);
     std::printf("%-5d | %14.2f %8.3f %8.3f %6.3f %6.3f | %19.2f %8.3f %8.3f %6.3f %6.3f\n", seed,
