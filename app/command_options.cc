@@ -7,6 +7,7 @@ void SynthCommandLine::ApplyTo(SynthOptions& synth) const {
   synth.joint.loss = synth::ParseRobustLoss(loss, "--loss");
   synth.joint.solver = synth::ParseJointSolver(solver, "--solver");
   synth.frame_selection = synth::ParseFrameSelection(frames_used, "--frames-used");
+  synth.refine = refine == "on";
 }
 
 void AddSynthOptions(CLI::App& command, SynthOptions& synth, SynthCommandLine& line) {
@@ -52,6 +53,12 @@ void AddSynthOptions(CLI::App& command, SynthOptions& synth, SynthCommandLine& l
   command
       .add_option("--repeats", synth.repeats,
                   "the paper's repeated synthesis: average over N interleaved subsets")
+      ->capture_default_str();
+  command
+      .add_option("--refine", line.refine,
+                  "on: after the per-joint synthesis, refine every joint and marker on the "
+                  "captured markers at once; off: the paper's synthesis alone")
+      ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   command.add_flag("--compare-topologies", synth.compare_topologies,
                    "also fit every tracked joint as rigid, R, T and S and compare their errors "

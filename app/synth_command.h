@@ -44,6 +44,7 @@ struct SynthOptions {
   synth::FrameSelection frame_selection = synth::FrameSelection::kAll;
   int max_frames = 0;
   int repeats = 1;
+  bool refine = true;  ///< --refine: the skeleton refined on the markers after synthesis
   std::string output;
   mjcf_export::AvatarOptions avatar;  ///< --mass
   /// Also fit every tracked joint as rigid, R, T and S: topologies.json and a table.
