@@ -282,18 +282,77 @@ std::vector<DualQuaterniond> WorldMotion(const SegmentFrames& frames, const Skel
   return out;
 }
 
+// Why the refined skeleton is not to be taken, or empty: a joint it moved far beyond what the
+// per-joint synthesis found the joint uncertain by (JointUncertainty). Both estimate one joint;
+// where the model fits the markers they differ by a few σ (on the generated performer, with
+// soft-tissue artefact too, at most 5σ for centres and 12σ for axes: 9 mm and 8°). Real
+// captures the model does not fit (a rigid lumbar on a bending trunk, a shoulder girdle that
+// moves, markers on soft tissue) let the bundle buy a better marker fit with moves of 16–200σ,
+// centres 4–15 cm and axes 16–140°, which no joint makes. A move counts when it passes both 10σ and an
+// absolute 20 mm (a centre, or an R axis line across its axis) or 15° (an axis).
+std::string ImplausibleMove(const Skeleton& synthesized, const Skeleton& refined) {
+  constexpr double kSigmas = 10.0, kCentreM = 0.02, kAxisRad = 15.0 * M_PI / 180.0;
+  std::string worst;
+  double worst_ratio = 0.0;
+  char line[200];
+  for (std::size_t j = 0; j < synthesized.joints.size(); ++j) {
+    const SkeletonJoint& before = synthesized.joints[j];
+    const SkeletonJoint& after = refined.joints[j];
+    if (before.type == JointType::kRigid || !before.uncertainty) continue;
+    const JointUncertainty& u = *before.uncertainty;
+    const bool revolute = before.type == JointType::kRevolute;
+    const Eigen::Vector3d step = after.center - before.center;
+    const double moved = revolute ? step.cross(after.axes[0]).norm() : step.norm();
+    const double sigma = revolute ? u.line_m : u.centre_m;
+    if (moved > kCentreM && moved > kSigmas * sigma && moved > worst_ratio * sigma) {
+      worst_ratio = moved / std::max(sigma, 1e-12);
+      std::snprintf(line, sizeof line,
+                    "%s's %s would move %.1f mm, %.0f× the %.1f mm σ synthesis found",
+                    before.name.c_str(), revolute ? "axis line" : "centre", 1e3 * moved,
+                    worst_ratio, 1e3 * sigma);
+      worst = line;
+    }
+    for (std::size_t k = 0; k < before.axes.size() && k < u.axes_rad.size(); ++k) {
+      const double turned =
+          std::atan2(after.axes[k].cross(before.axes[k]).norm(), after.axes[k].dot(before.axes[k]));
+      if (turned > kAxisRad && turned > kSigmas * u.axes_rad[k] &&
+          turned > worst_ratio * u.axes_rad[k]) {
+        worst_ratio = turned / std::max(u.axes_rad[k], 1e-12);
+        std::snprintf(line, sizeof line,
+                      "%s's axis %zu would turn %.1f°, %.0f× the %.2f° σ synthesis found",
+                      before.name.c_str(), k + 1, turned * 180 / M_PI, worst_ratio,
+                      u.axes_rad[k] * 180 / M_PI);
+        worst = line;
+      }
+    }
+  }
+  return worst;
+}
+
 // Refines the synthesized skeleton on the captured markers, refits the frame sites to it, then
 // finds every frame's angles on the refined structure from the segment frames, joint by joint as
 // synthesis does, with each joint's errors and observed ranges measured again. False when the
-// refinement had nothing to fit (its message says why) and the skeleton is as synthesis left it.
+// refinement had nothing to fit or moved a joint beyond belief (its messages say which), and
+// the skeleton is as synthesis left it.
 bool RefineOnMarkers(const SegmentFrames& frames, const SynthesisOptions& options,
                      const std::map<std::string, DualQuaterniond>& offsets, SynthesisResult& out) {
   RefinementOptions refinement;
   refinement.frames = options.refine_frames;
   RefinementResult refined =
       RefineSkeleton(out.skeleton, frames.markers, out.trajectory, refinement);
+  if (refined.frames.empty()) {
+    out.messages.insert(out.messages.end(), refined.messages.begin(), refined.messages.end());
+    return false;
+  }
+  if (const std::string why = ImplausibleMove(out.skeleton, refined.skeleton); !why.empty()) {
+    // The rms line, then why the structure stays synthesis': a joint's lines would only confuse.
+    out.messages.push_back(refined.messages.back());
+    out.messages.push_back("refinement not taken: " + why +
+                           "; the markers and the joint model disagree there, so the per-joint "
+                           "synthesis stands");
+    return false;
+  }
   out.messages.insert(out.messages.end(), refined.messages.begin(), refined.messages.end());
-  if (refined.frames.empty()) return false;
   const std::map<std::string, DualQuaterniond> sites =
       ReferenceFrames(frames, refined.skeleton, offsets, RefitReferenceFrames(frames, refined));
   Skeleton& skeleton = out.skeleton;

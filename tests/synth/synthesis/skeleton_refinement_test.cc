@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 #include <humsynth/synth/analysis/skeleton_comparison.h>
+#include <humsynth/synth/capture/capture_reader.h>
 #include <humsynth/synth/framing/segment_fit.h>
 #include <humsynth/synth/model/skeleton_kinematics.h>
 #include <humsynth/synth/synthesis/skeleton_refinement.h>
@@ -495,6 +496,29 @@ TEST(RefinementOptions, RejectsTooFewFramesAndBadWeights) {
   EXPECT_TRUE(testing::ThrowsInputErrorWith([&] { synthesis.Validate(); }, {"frames", "3"}));
   synthesis.refine = false;
   EXPECT_NO_THROW(synthesis.Validate());
+}
+
+TEST(SynthesizeSkeleton, KeepsSynthesisWhereTheRefinementWouldMoveAJointBeyondBelief) {
+  HUMSYNTH_REQUIRE_SHARED_MOCAP();
+  HUMSYNTH_SKIP_UNDER_SANITIZERS();
+  // A real gait capture: the trunk bends where the model's lumbar is rigid, and the bundle would
+  // buy a better marker fit (6.7 → 4.7 mm rms) by moving the neck 9 cm, 58× the σ synthesis
+  // found it to. Such a structure is not the performer's: synthesis stands, and says why.
+  const std::string path = (testing::SharedDir() / "mocap/qualisys_gait/Qualisys.c3d").string();
+  const SegmentFrames frames = ReadCapture(path).frames;
+  const SynthesisResult alone = Synthesize(frames, false);
+  const SynthesisResult refined = Synthesize(frames, true);
+  int refused = 0;
+  for (const std::string& m : refined.messages) {
+    refused += m.rfind("refinement not taken: ", 0) == 0;
+    EXPECT_EQ(m.find(": refined on the markers: "), std::string::npos) << m;
+  }
+  EXPECT_EQ(refused, 1);
+  ASSERT_EQ(refined.skeleton.joints.size(), alone.skeleton.joints.size());
+  for (std::size_t k = 0; k < alone.skeleton.joints.size(); ++k) {
+    EXPECT_EQ(refined.skeleton.joints[k].center, alone.skeleton.joints[k].center);
+  }
+  EXPECT_EQ(refined.trajectory.angles, alone.trajectory.angles);
 }
 
 }  // namespace
