@@ -7,6 +7,7 @@ void SynthCommandLine::ApplyTo(SynthOptions& synth) const {
   synth.joint.loss = synth::ParseRobustLoss(loss, "--loss");
   synth.joint.solver = synth::ParseJointSolver(solver, "--solver");
   synth.frame_selection = synth::ParseFrameSelection(frames_used, "--frames-used");
+  synth.angles = synth::ParseAngleSource(angles, "--angles");
 }
 
 void AddSynthOptions(CLI::App& command, SynthOptions& synth, SynthCommandLine& line) {
@@ -52,6 +53,13 @@ void AddSynthOptions(CLI::App& command, SynthOptions& synth, SynthCommandLine& l
   command
       .add_option("--repeats", synth.repeats,
                   "the paper's repeated synthesis: average over N interleaved subsets")
+      ->capture_default_str();
+  command
+      .add_option("--angles", line.angles,
+                  "the trajectory's angles: markers (the whole-body fit on the captured "
+                  "markers) or segments (each joint on its two segment frames, the paper's); "
+                  "captures without markers always use segments")
+      ->check(CLI::IsMember({"markers", "segments"}))
       ->capture_default_str();
   command.add_flag("--compare-topologies", synth.compare_topologies,
                    "also fit every tracked joint as rigid, R, T and S and compare their errors "

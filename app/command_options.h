@@ -20,13 +20,14 @@ struct SynthCommandLine {
   std::string loss{synth::RobustLossName(synth::JointSynthesisOptions{}.loss)};
   std::string solver{synth::JointSolverName(synth::JointSynthesisOptions{}.solver)};
   std::string frames_used{synth::FrameSelectionName(SynthOptions{}.frame_selection)};
+  std::string angles{synth::AngleSourceName(SynthOptions{}.angles)};
 
   void ApplyTo(SynthOptions& synth) const;
 };
 
 /// synth's options except the capture and -o: --markerset, --bvh-map, --up, --reference-frame,
 /// --topology, --translation-scale, --loss, --loss-scale, --solver, --frames-used, --max-frames,
-/// --repeats, --compare-topologies, --mass; those SynthOptions holds otherwise go to `line`.
+/// --repeats, --angles, --compare-topologies, --mass; those SynthOptions holds otherwise go to `line`.
 void AddSynthOptions(CLI::App& command, SynthOptions& synth, SynthCommandLine& line);
 
 /// replay's options except the folder: --root, --mode, --gravity, --timestep, --feed-forward.

@@ -94,6 +94,7 @@ SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& 
   synthesis.frame_selection = options.frame_selection;
   synthesis.max_frames = options.max_frames;
   synthesis.repeats = options.repeats;
+  synthesis.angles = options.angles;
   if (!options.topology.empty()) synthesis.topology = synth::ReadTopology(options.topology);
   run.result = synth::SynthesizeSkeleton(frames, synthesis);
   const synth::SynthesisResult& result = run.result;

@@ -44,6 +44,7 @@ struct SynthOptions {
   synth::FrameSelection frame_selection = synth::FrameSelection::kAll;
   int max_frames = 0;
   int repeats = 1;
+  synth::AngleSource angles = synth::AngleSource::kMarkers;
   std::string output;
   mjcf_export::AvatarOptions avatar;  ///< --mass
   /// Also fit every tracked joint as rigid, R, T and S: topologies.json and a table.

@@ -9,6 +9,7 @@ endfunction()
 
 humsynth_add_benchmark(kinematics_bench SOURCES kinematics_bench.cc LIBS humsynth::synth)
 humsynth_add_benchmark(segment_frames_bench SOURCES segment_frames_bench.cc LIBS humsynth::synth)
+humsynth_add_benchmark(marker_ik_bench SOURCES marker_ik_bench.cc LIBS humsynth::synth)
 humsynth_add_benchmark(trc_bench SOURCES trc_bench.cc LIBS humsynth::synth)
 humsynth_add_benchmark(c3d_bench SOURCES c3d_bench.cc LIBS humsynth::synth)
 # The solver experiments rebuild joint_synthesis.cc's Ceres problem, so this one links Ceres too.

@@ -54,6 +54,7 @@ humsynth_add_library(synth
     src/synthesis/joint_synthesis.cc
     src/synthesis/joint_synthesis_options.cc
     src/synthesis/joint_uncertainty.cc
+    src/synthesis/marker_ik.cc
     src/synthesis/marker_placement.cc
     src/synthesis/projected_samples_cost.cc
     src/synthesis/pseudo_inverse.cc

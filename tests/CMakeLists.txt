@@ -36,6 +36,7 @@ humsynth_add_test(synth_test
     synth/synthesis/joint_synthesis_test.cc
     synth/synthesis/skeleton_synthesis_test.cc
     synth/synthesis/marker_placement_test.cc
+    synth/synthesis/marker_ik_test.cc
     synth/synthetic/performer_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)
 # joint_residual_test and convergence_callback_test are white-box tests of the synthesis' internals

@@ -169,6 +169,51 @@ JointSolution FitJoint(const std::string& name, JointType type, const JointMotio
   return out;
 }
 
+// The trajectory from the whole-body marker fit, started from the segment-frame one, and the
+// hinge ranges the avatar limits its joints to from it.
+void FitAnglesToMarkers(const SegmentFrames& frames, const SynthesisOptions& options,
+                        SynthesisResult& out) {
+  MarkerIkResult fit =
+      SolveMarkerIk(out.skeleton, frames.markers, out.trajectory, options.marker_fit);
+  out.trajectory = std::move(fit.trajectory);
+  fit.trajectory = {};
+  const std::size_t h = out.trajectory.hinges.size();
+  std::size_t column = 0;
+  for (SkeletonJoint& joint : out.skeleton.joints) {
+    const int dof = DegreesOfFreedom(joint.type);
+    std::vector<double> angles;
+    angles.reserve(out.trajectory.time_s.size() * dof);
+    for (int f = 0; f < out.trajectory.FrameCount(); ++f) {
+      for (int k = 0; k < dof; ++k) angles.push_back(out.trajectory.angles[f * h + column + k]);
+    }
+    joint.hinge_ranges = ObservedRanges(joint.joint(), angles);
+    column += dof;
+  }
+  std::vector<double> rms;
+  int worst = -1;
+  for (std::size_t f = 0; f < fit.rms_m.size(); ++f) {
+    if (std::isnan(fit.rms_m[f])) continue;
+    rms.push_back(fit.rms_m[f]);
+    if (worst < 0 || fit.rms_m[f] > fit.rms_m[worst]) worst = static_cast<int>(f);
+  }
+  if (!rms.empty()) {
+    std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "marker fit: %zu markers, per-frame rms median %.1f mm, worst %.1f mm at frame "
+                  "%d; %d Gauss-Newton steps",
+                  out.skeleton.markers.size(), 1e3 * rms[rms.size() / 2],
+                  1e3 * fit.rms_m[worst], worst, fit.iterations);
+    out.messages.push_back(line);
+  }
+  for (std::string& message : fit.messages) out.messages.push_back(std::move(message));
+  fit.messages.clear();
+  out.marker_fit = std::move(fit);
+}
+
+constexpr internal::EnumWords<AngleSource, 2> kAngleSourceWords = {
+    {{AngleSource::kMarkers, "markers"}, {AngleSource::kSegments, "segments"}}};
+
 constexpr internal::EnumWords<FrameSelection, 3> kFrameSelectionWords = {
     {{FrameSelection::kAll, "all"},
      {FrameSelection::kEven, "even"},
@@ -184,6 +229,14 @@ FrameSelection ParseFrameSelection(std::string_view name, std::string_view where
   return internal::ValueOf(name, where, kFrameSelectionWords);
 }
 
+std::string_view AngleSourceName(AngleSource source) {
+  return internal::WordOf(source, kAngleSourceWords);
+}
+
+AngleSource ParseAngleSource(std::string_view name, std::string_view where) {
+  return internal::ValueOf(name, where, kAngleSourceWords);
+}
+
 void SynthesisOptions::Validate() const {
   joint.Validate();
   if (max_frames < 0 ||
@@ -192,6 +245,7 @@ void SynthesisOptions::Validate() const {
                      std::to_string(max_frames));
   }
   if (repeats < 1) throw InputError("--repeats must be at least 1, got " + std::to_string(repeats));
+  marker_fit.Validate();
 }
 
 SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisOptions& options) {
@@ -339,6 +393,9 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
                              " frames without both segments tracked: angles interpolated");
     }
     column += dof;
+  }
+  if (options.angles == AngleSource::kMarkers && !skeleton.markers.empty()) {
+    FitAnglesToMarkers(frames, options, out);
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

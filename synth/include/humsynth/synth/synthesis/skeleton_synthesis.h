@@ -9,8 +9,10 @@
 #include <humsynth/synth/model/topology.h>
 #include <humsynth/synth/model/trajectory.h>
 #include <humsynth/synth/synthesis/joint_synthesis.h>
+#include <humsynth/synth/synthesis/marker_ik.h>
 
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,6 +29,16 @@ std::string_view FrameSelectionName(FrameSelection selection);
 /// Inverse of FrameSelectionName; throws InputError naming `where` and the accepted words.
 FrameSelection ParseFrameSelection(std::string_view name, std::string_view where);
 
+/// Where the trajectory's angles come from: the whole-body fit on the markers (marker_ik.h), or
+/// each joint's inverse kinematics on its two segments' captured frames (the paper's; the only
+/// source for a capture without markers, such as BVH).
+enum class AngleSource { kMarkers, kSegments };
+
+/// "markers", "segments": the words of --angles.
+std::string_view AngleSourceName(AngleSource source);
+/// Inverse of AngleSourceName; throws InputError naming `where` and the accepted words.
+AngleSource ParseAngleSource(std::string_view name, std::string_view where);
+
 struct SynthesisOptions {
   JointSynthesisOptions joint;
   Topology topology;
@@ -38,6 +50,10 @@ struct SynthesisOptions {
   /// interleaved subsets of the selected frames and average the solutions; the spread between
   /// them is reported.
   int repeats = 1;
+  /// The trajectory's angles; kMarkers falls back to kSegments when the skeleton carries no
+  /// markers.
+  AngleSource angles = AngleSource::kMarkers;
+  MarkerIkOptions marker_fit;
 
   /// Throws InputError naming the bad option.
   void Validate() const;
@@ -47,6 +63,9 @@ struct SynthesisResult {
   Skeleton skeleton;
   Trajectory trajectory;
   std::vector<JointSolution> solutions;  ///< one per joint in skeleton.joints
+  /// The whole-body marker fit that gave the trajectory, when it did (its own trajectory moved
+  /// into `trajectory`).
+  std::optional<MarkerIkResult> marker_fit;
   /// Plain words: joints left out and why, frames interpolated.
   std::vector<std::string> messages;
   double seconds = 0.0;

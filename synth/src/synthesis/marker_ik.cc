@@ -1,0 +1,337 @@
+#include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/model/skeleton_kinematics.h>
+#include <humsynth/synth/synthesis/marker_ik.h>
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace humsynth::synth {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Fewer visible markers than this cannot fix the root's six degrees of freedom.
+constexpr int kMinMarkers = 3;
+// The most columns one marker's Jacobian has: the root's six and the hinges of the longest
+// chain (lumbar S, shoulder S, elbow T, wrist R: 9), with room for any topology of 15 segments.
+constexpr int kMaxColumns = 6 + 3 * 14;
+
+using PointJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxColumns>;
+
+// A marker of the model with the capture's column it is compared with.
+struct ModelMarker {
+  int segment = 0;
+  int column = 0;  // in WorldMarkers
+  Eigen::Vector3d reference = Eigen::Vector3d::Zero();
+};
+
+// One frame's unknowns: the root body's displacement and the hinge angles.
+struct Pose {
+  RigidMotion root;
+  std::vector<double> angles;
+};
+
+class FrameFit {
+ public:
+  FrameFit(const Skeleton& skeleton, const WorldMarkers& markers, const MarkerIkOptions& options)
+      : kinematics_(skeleton), markers_(markers), options_(options) {
+    for (const SkeletonMarker& m : skeleton.markers) {
+      const int column = markers.find(m.label);
+      const int segment = kinematics_.SegmentIndex(m.segment);
+      if (column < 0 || segment < 0) continue;
+      model_.push_back({segment, column, skeleton.MarkerReference(m)});
+      fitted_index_.push_back(static_cast<int>(&m - skeleton.markers.data()));
+    }
+    const int h = kinematics_.HingeCount();
+    lower_.assign(h, -std::numeric_limits<double>::infinity());
+    upper_.assign(h, std::numeric_limits<double>::infinity());
+    const std::vector<std::string> hinges = skeleton.HingeNames();
+    for (const SkeletonJoint& joint : skeleton.joints) {
+      for (const HingeRange& range : joint.hinge_ranges) {
+        const auto at = std::find(hinges.begin(), hinges.end(), range.hinge);
+        if (at == hinges.end()) continue;
+        lower_[at - hinges.begin()] = range.min - options.range_margin_rad;
+        upper_[at - hinges.begin()] = range.max + options.range_margin_rad;
+      }
+    }
+    const int n = 6 + h;
+    normal_.resize(n, n);
+    gradient_.resize(n);
+  }
+
+  const SkeletonKinematics& kinematics() const { return kinematics_; }
+  // Skeleton::markers index of each fitted marker, in model_ order.
+  const std::vector<int>& fitted_index() const { return fitted_index_; }
+
+  int VisibleCount(int frame) const {
+    int n = 0;
+    for (const ModelMarker& m : model_) n += markers_.Visible(frame, m.column);
+    return n;
+  }
+
+  void Clamp(std::vector<double>& angles) const {
+    for (std::size_t k = 0; k < angles.size(); ++k) {
+      angles[k] = std::clamp(angles[k], lower_[k], upper_[k]);
+    }
+  }
+
+  // Levenberg–Marquardt on the robust cost from `pose`, held towards `hold`; returns the steps.
+  int Solve(int frame, const std::vector<double>& hold, Pose& pose) {
+    const int h = kinematics_.HingeCount();
+    double lambda = 1e-6;
+    double cost = Cost(frame, hold, pose);
+    int steps = 0;
+    for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
+      BuildNormalEquations(frame, hold, pose);
+      bool accepted = false;
+      for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
+        Eigen::MatrixXd damped = normal_;
+        damped.diagonal() += lambda * (normal_.diagonal().array() + 1e-9).matrix();
+        const Eigen::VectorXd step = -damped.selfadjointView<Eigen::Upper>().ldlt().solve(gradient_);
+        Pose next;
+        next.root = SkeletonKinematics::StepRoot(pose.root, step.head<3>(), step.segment<3>(3),
+                                                 pose.root.translation);
+        next.angles = pose.angles;
+        for (int k = 0; k < h; ++k) next.angles[k] += step[6 + k];
+        Clamp(next.angles);
+        const double next_cost = Cost(frame, hold, next);
+        ++steps;
+        if (next_cost <= cost) {
+          // A body's size is about a metre, so radians move markers by about as many metres.
+          const double moved = step.norm();
+          pose = std::move(next);
+          cost = next_cost;
+          lambda = std::max(lambda * 0.1, 1e-9);
+          accepted = true;
+          if (moved < options_.tolerance_m) return steps;
+        } else {
+          lambda *= 10.0;
+        }
+      }
+      if (!accepted) break;
+    }
+    return steps;
+  }
+
+  // Distance of each fitted marker from the model at `pose` (NaN where hidden).
+  void Distances(int frame, const Pose& pose, std::vector<double>& out) {
+    kinematics_.Pose(pose.root, pose.angles.data(), state_);
+    out.assign(model_.size(), kNaN);
+    for (std::size_t k = 0; k < model_.size(); ++k) {
+      const ModelMarker& m = model_[k];
+      if (!markers_.Visible(frame, m.column)) continue;
+      out[k] = (state_.segments[m.segment](m.reference) - markers_.position(frame, m.column)).norm();
+    }
+  }
+
+ private:
+  double Cost(int frame, const std::vector<double>& hold, const Pose& pose) {
+    kinematics_.Pose(pose.root, pose.angles.data(), state_);
+    const double s2 = options_.robust_scale_m * options_.robust_scale_m;
+    double cost = 0.0;
+    for (const ModelMarker& m : model_) {
+      if (!markers_.Visible(frame, m.column)) continue;
+      const double d2 =
+          (state_.segments[m.segment](m.reference) - markers_.position(frame, m.column))
+              .squaredNorm();
+      cost += s2 * std::log1p(d2 / s2);
+    }
+    const double w = options_.hold_m_per_rad;
+    for (std::size_t k = 0; k < hold.size(); ++k) {
+      cost += w * w * (pose.angles[k] - hold[k]) * (pose.angles[k] - hold[k]);
+    }
+    return cost;
+  }
+
+  // Gauss–Newton normal equations of the Cauchy loss by iterative reweighting: each marker's
+  // rows weighted by ρ'(d²) = 1 / (1 + d²/s²). Only the upper triangle is filled.
+  void BuildNormalEquations(int frame, const std::vector<double>& hold, const Pose& pose) {
+    kinematics_.Pose(pose.root, pose.angles.data(), state_);
+    normal_.setZero();
+    gradient_.setZero();
+    const double s2 = options_.robust_scale_m * options_.robust_scale_m;
+    const Eigen::Vector3d pivot = pose.root.translation;
+    for (const ModelMarker& m : model_) {
+      if (!markers_.Visible(frame, m.column)) continue;
+      const Eigen::Vector3d p = state_.segments[m.segment](m.reference);
+      const Eigen::Vector3d r = p - markers_.position(frame, m.column);
+      const double weight = 1.0 / (1.0 + r.squaredNorm() / s2);
+      const std::vector<int>& hinges = kinematics_.HingesMoving(m.segment);
+      const int k = static_cast<int>(hinges.size());
+      PointJacobian j(3, 6 + k);
+      j.leftCols<3>().setIdentity();
+      const Eigen::Vector3d a = p - pivot;
+      j.block<3, 3>(0, 3) << 0, a.z(), -a.y(), -a.z(), 0, a.x(), a.y(), -a.x(), 0;
+      for (int c = 0; c < k; ++c) {
+        j.col(6 + c) = state_.hinge_axes[hinges[c]].cross(p - state_.hinge_points[hinges[c]]);
+      }
+      index_.resize(6 + k);
+      for (int c = 0; c < 6; ++c) index_[c] = c;
+      for (int c = 0; c < k; ++c) index_[6 + c] = 6 + hinges[c];
+      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxColumns, kMaxColumns> jtj =
+          weight * (j.transpose() * j);
+      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxColumns, 1> jtr =
+          weight * (j.transpose() * r);
+      for (int c = 0; c < 6 + k; ++c) {
+        gradient_[index_[c]] += jtr[c];
+        for (int d = c; d < 6 + k; ++d) normal_(index_[c], index_[d]) += jtj(c, d);
+      }
+    }
+    const double w2 = options_.hold_m_per_rad * options_.hold_m_per_rad;
+    for (std::size_t k = 0; k < hold.size(); ++k) {
+      normal_(6 + k, 6 + k) += w2;
+      gradient_[6 + k] += w2 * (pose.angles[k] - hold[k]);
+    }
+  }
+
+  SkeletonKinematics kinematics_;
+  const WorldMarkers& markers_;
+  const MarkerIkOptions& options_;
+  std::vector<ModelMarker> model_;
+  std::vector<int> fitted_index_;
+  std::vector<double> lower_, upper_;
+  KinematicState state_;
+  Eigen::MatrixXd normal_;
+  Eigen::VectorXd gradient_;
+  std::vector<int> index_;
+};
+
+bool Finite(const DualQuaterniond& q) { return q.vector8().allFinite(); }
+
+// The first frame whose starting pose is known and whose markers can fix it.
+int FirstStart(const Trajectory& start, const FrameFit& fit, int frames) {
+  for (int f = 0; f < frames; ++f) {
+    if (Finite(start.root[f]) && fit.VisibleCount(f) >= kMinMarkers) return f;
+  }
+  for (int f = 0; f < frames; ++f) {
+    if (Finite(start.root[f])) return f;
+  }
+  return 0;
+}
+
+std::string FrameList(const std::vector<int>& frames) {
+  std::string text;
+  const std::size_t shown = std::min<std::size_t>(frames.size(), 5);
+  for (std::size_t k = 0; k < shown; ++k) text += (k ? ", " : "") + std::to_string(frames[k]);
+  if (frames.size() > shown) text += ", …";
+  return text;
+}
+
+}  // namespace
+
+void MarkerIkOptions::Validate() const {
+  auto positive = [](double value, const char* name) {
+    if (!(value > 0) || !std::isfinite(value)) {
+      throw InputError(std::string("marker fit: ") + name + " must be positive, got " +
+                       std::to_string(value));
+    }
+  };
+  positive(robust_scale_m, "robust_scale_m");
+  positive(reject_m, "reject_m");
+  positive(hold_m_per_rad, "hold_m_per_rad");
+  positive(tolerance_m, "tolerance_m");
+  if (!(range_margin_rad >= 0) || !std::isfinite(range_margin_rad)) {
+    throw InputError("marker fit: range_margin_rad must be at least 0, got " +
+                     std::to_string(range_margin_rad));
+  }
+  if (max_iterations < 1) {
+    throw InputError("marker fit: max_iterations must be at least 1, got " +
+                     std::to_string(max_iterations));
+  }
+}
+
+MarkerIkResult SolveMarkerIk(const Skeleton& skeleton, const WorldMarkers& markers,
+                             const Trajectory& start, const MarkerIkOptions& options) {
+  options.Validate();
+  const int frames = markers.FrameCount();
+  if (start.hinges != skeleton.HingeNames() || start.FrameCount() != frames) {
+    throw std::invalid_argument(
+        "SolveMarkerIk: the starting trajectory's hinges or frames do not match");
+  }
+  FrameFit fit(skeleton, markers, options);
+  const SkeletonKinematics& kinematics = fit.kinematics();
+  const int h = kinematics.HingeCount();
+  MarkerIkResult out;
+  Trajectory& t = out.trajectory;
+  t.hinges = start.hinges;
+  t.time_s = start.time_s;
+  t.root.resize(frames);
+  t.angles.assign(static_cast<std::size_t>(frames) * h, kNaN);
+  out.rms_m.assign(frames, kNaN);
+  out.rejected.assign(skeleton.markers.size(), 0);
+  std::vector<std::vector<int>> rejected_frames(skeleton.markers.size());
+  std::vector<int> held;
+
+  auto start_pose = [&](int f) {
+    Pose pose;
+    pose.root = kinematics.RootDisplacement(start.root[f]);
+    pose.angles.assign(start.angles.begin() + static_cast<std::ptrdiff_t>(f) * h,
+                       start.angles.begin() + static_cast<std::ptrdiff_t>(f + 1) * h);
+    for (double& a : pose.angles) a = std::isfinite(a) ? a : 0.0;
+    fit.Clamp(pose.angles);
+    return pose;
+  };
+  std::vector<double> distances;
+  auto solve = [&](int f, Pose& pose) {
+    if (fit.VisibleCount(f) < kMinMarkers) {
+      held.push_back(f);
+    } else {
+      const std::vector<double> hold = pose.angles;
+      out.iterations += fit.Solve(f, hold, pose);
+    }
+    t.root[f] = kinematics.RootPose(pose.root);
+    std::copy(pose.angles.begin(), pose.angles.end(),
+              t.angles.begin() + static_cast<std::ptrdiff_t>(f) * h);
+    fit.Distances(f, pose, distances);
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < distances.size(); ++k) {
+      if (std::isnan(distances[k])) continue;
+      sum += distances[k] * distances[k];
+      ++n;
+      if (distances[k] > options.reject_m) {
+        const int marker = fit.fitted_index()[k];
+        ++out.rejected[marker];
+        rejected_frames[marker].push_back(f);
+      }
+    }
+    if (n > 0) out.rms_m[f] = std::sqrt(sum / n);
+  };
+
+  if (frames > 0) {
+    // Forward from the first frame that can start, then back from it to the capture's start.
+    const int first = FirstStart(start, fit, frames);
+    Pose pose = start_pose(first);
+    solve(first, pose);
+    const Pose at_first = pose;
+    for (int f = first + 1; f < frames; ++f) solve(f, pose);
+    pose = at_first;
+    for (int f = first - 1; f >= 0; --f) solve(f, pose);
+  }
+
+  for (std::size_t m = 0; m < skeleton.markers.size(); ++m) {
+    if (out.rejected[m] == 0) continue;
+    std::vector<int>& list = rejected_frames[m];
+    std::sort(list.begin(), list.end());
+    char numbers[96];
+    std::snprintf(numbers, sizeof numbers, "%d sample%s farther than %.0f mm from the model",
+                  out.rejected[m], out.rejected[m] == 1 ? "" : "s", 1e3 * options.reject_m);
+    out.messages.push_back("marker fit: " + skeleton.markers[m].label + ": " + numbers +
+                           " after the fit, down-weighted (frames " + FrameList(list) + ")");
+  }
+  out.held_frames = static_cast<int>(held.size());
+  if (!held.empty()) {
+    std::sort(held.begin(), held.end());
+    out.messages.push_back("marker fit: " + std::to_string(held.size()) + " frame" +
+                           (held.size() == 1 ? "" : "s") + " with fewer than " +
+                           std::to_string(kMinMarkers) +
+                           " visible markers kept the pose of the frame before (frames " +
+                           FrameList(held) + ")");
+  }
+  return out;
+}
+
+}  // namespace humsynth::synth
