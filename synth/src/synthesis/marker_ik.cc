@@ -15,12 +15,6 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Fewer visible markers than this cannot fix the root's six degrees of freedom.
 constexpr int kMinMarkers = 3;
-// The most columns one marker's Jacobian has: the root's six and the hinges of the longest
-// chain (lumbar S, shoulder S, elbow T, wrist R: 9), with room for any topology of 15 segments.
-constexpr int kMaxColumns = 6 + 3 * 14;
-
-using PointJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxColumns>;
-
 // A marker of the model with the capture's column it is compared with.
 struct ModelMarker {
   int segment = 0;
@@ -78,8 +72,30 @@ class FrameFit {
     }
   }
 
-  // Levenberg–Marquardt on the robust cost from `pose`, held towards `hold`; returns the steps.
+  // The robust fit from `pose`, held towards `hold`; returns the steps. A start that misses most
+  // markers by more than the loss' scale (the frame after a long gap, a first frame started from
+  // a poor segment pose) would see them all as outliers and stay where it is, so it first fits
+  // with the scale widened to the median miss (the median ignores the few true outliers), then
+  // with the scale asked for.
   int Solve(int frame, const std::vector<double>& hold, Pose& pose) {
+    Distances(frame, pose, distances_);
+    std::vector<double>& seen = seen_;
+    seen.clear();
+    for (double d : distances_) {
+      if (!std::isnan(d)) seen.push_back(d);
+    }
+    int steps = 0;
+    if (!seen.empty()) {
+      std::nth_element(seen.begin(), seen.begin() + seen.size() / 2, seen.end());
+      const double median = seen[seen.size() / 2];
+      if (median > options_.robust_scale_m) steps += Minimize(frame, hold, median, pose);
+    }
+    return steps + Minimize(frame, hold, options_.robust_scale_m, pose);
+  }
+
+  // Levenberg–Marquardt on the Cauchy cost of `scale` from `pose`; returns the steps.
+  int Minimize(int frame, const std::vector<double>& hold, double scale, Pose& pose) {
+    scale2_ = scale * scale;
     const int h = kinematics_.HingeCount();
     double lambda = 1e-6;
     double cost = Cost(frame, hold, pose);
@@ -88,9 +104,11 @@ class FrameFit {
       BuildNormalEquations(frame, hold, pose);
       bool accepted = false;
       for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
-        Eigen::MatrixXd damped = normal_;
-        damped.diagonal() += lambda * (normal_.diagonal().array() + 1e-9).matrix();
-        const Eigen::VectorXd step = -damped.selfadjointView<Eigen::Upper>().ldlt().solve(gradient_);
+        damped_ = normal_;
+        damped_.diagonal() += lambda * (normal_.diagonal().array() + 1e-9).matrix();
+        ldlt_.compute(damped_);
+        step_ = -ldlt_.solve(gradient_);
+        const Eigen::VectorXd& step = step_;
         Pose next;
         next.root = SkeletonKinematics::StepRoot(pose.root, step.head<3>(), step.segment<3>(3),
                                                  pose.root.translation);
@@ -116,6 +134,12 @@ class FrameFit {
     return steps;
   }
 
+  // The cost Solve minimises last, at `pose`.
+  double FinalCost(int frame, const std::vector<double>& hold, const Pose& pose) {
+    scale2_ = options_.robust_scale_m * options_.robust_scale_m;
+    return Cost(frame, hold, pose);
+  }
+
   // Distance of each fitted marker from the model at `pose` (NaN where hidden).
   void Distances(int frame, const Pose& pose, std::vector<double>& out) {
     kinematics_.Pose(pose.root, pose.angles.data(), state_);
@@ -130,7 +154,7 @@ class FrameFit {
  private:
   double Cost(int frame, const std::vector<double>& hold, const Pose& pose) {
     kinematics_.Pose(pose.root, pose.angles.data(), state_);
-    const double s2 = options_.robust_scale_m * options_.robust_scale_m;
+    const double s2 = scale2_;
     double cost = 0.0;
     for (const ModelMarker& m : model_) {
       if (!markers_.Visible(frame, m.column)) continue;
@@ -147,39 +171,35 @@ class FrameFit {
   }
 
   // Gauss–Newton normal equations of the Cauchy loss by iterative reweighting: each marker's
-  // rows weighted by ρ'(d²) = 1 / (1 + d²/s²). Only the upper triangle is filled.
+  // rows weighted by ρ'(d²) = 1 / (1 + d²/s²). The markers' rows are stacked into one Jacobian so
+  // JᵀJ is a single symmetric rank update (upper triangle only) instead of a product per marker.
   void BuildNormalEquations(int frame, const std::vector<double>& hold, const Pose& pose) {
     kinematics_.Pose(pose.root, pose.angles.data(), state_);
-    normal_.setZero();
-    gradient_.setZero();
-    const double s2 = options_.robust_scale_m * options_.robust_scale_m;
+    const double s2 = scale2_;
     const Eigen::Vector3d pivot = pose.root.translation;
+    jacobian_.setZero(3 * static_cast<Eigen::Index>(model_.size()), normal_.cols());
+    residual_.setZero(jacobian_.rows());
+    Eigen::Index row = 0;
     for (const ModelMarker& m : model_) {
       if (!markers_.Visible(frame, m.column)) continue;
       const Eigen::Vector3d p = state_.segments[m.segment](m.reference);
       const Eigen::Vector3d r = p - markers_.position(frame, m.column);
-      const double weight = 1.0 / (1.0 + r.squaredNorm() / s2);
-      const std::vector<int>& hinges = kinematics_.HingesMoving(m.segment);
-      const int k = static_cast<int>(hinges.size());
-      PointJacobian j(3, 6 + k);
-      j.leftCols<3>().setIdentity();
-      const Eigen::Vector3d a = p - pivot;
+      const double w = std::sqrt(1.0 / (1.0 + r.squaredNorm() / s2));
+      auto j = jacobian_.middleRows<3>(row);
+      j.leftCols<3>().diagonal().setConstant(w);
+      const Eigen::Vector3d a = w * (p - pivot);
       j.block<3, 3>(0, 3) << 0, a.z(), -a.y(), -a.z(), 0, a.x(), a.y(), -a.x(), 0;
-      for (int c = 0; c < k; ++c) {
-        j.col(6 + c) = state_.hinge_axes[hinges[c]].cross(p - state_.hinge_points[hinges[c]]);
+      for (int hinge : kinematics_.HingesMoving(m.segment)) {
+        j.col(6 + hinge) =
+            w * state_.hinge_axes[hinge].cross(p - state_.hinge_points[hinge]);
       }
-      index_.resize(6 + k);
-      for (int c = 0; c < 6; ++c) index_[c] = c;
-      for (int c = 0; c < k; ++c) index_[6 + c] = 6 + hinges[c];
-      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxColumns, kMaxColumns> jtj =
-          weight * (j.transpose() * j);
-      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxColumns, 1> jtr =
-          weight * (j.transpose() * r);
-      for (int c = 0; c < 6 + k; ++c) {
-        gradient_[index_[c]] += jtr[c];
-        for (int d = c; d < 6 + k; ++d) normal_(index_[c], index_[d]) += jtj(c, d);
-      }
+      residual_.segment<3>(row) = w * r;
+      row += 3;
     }
+    const auto used = jacobian_.topRows(row);
+    normal_.setZero();
+    normal_.selfadjointView<Eigen::Upper>().rankUpdate(used.transpose());
+    gradient_.noalias() = used.transpose() * residual_.head(row);
     const double w2 = options_.hold_m_per_rad * options_.hold_m_per_rad;
     for (std::size_t k = 0; k < hold.size(); ++k) {
       normal_(6 + k, 6 + k) += w2;
@@ -196,7 +216,12 @@ class FrameFit {
   KinematicState state_;
   Eigen::MatrixXd normal_;
   Eigen::VectorXd gradient_;
-  std::vector<int> index_;
+  Eigen::MatrixXd jacobian_, damped_;
+  Eigen::LDLT<Eigen::MatrixXd, Eigen::Upper> ldlt_;
+  Eigen::VectorXd step_;
+  Eigen::VectorXd residual_;
+  double scale2_ = 0.0;
+  std::vector<double> distances_, seen_;
 };
 
 bool Finite(const DualQuaterniond& q) { return q.vector8().allFinite(); }
@@ -275,30 +300,41 @@ MarkerIkResult SolveMarkerIk(const Skeleton& skeleton, const WorldMarkers& marke
     return pose;
   };
   std::vector<double> distances;
+  // rms distance over the visible markers at `pose`, NaN where none is.
+  auto rms_of = [&](int f, const Pose& pose) {
+    fit.Distances(f, pose, distances);
+    double sum = 0.0;
+    int n = 0;
+    for (double d : distances) {
+      if (!std::isnan(d)) sum += d * d, ++n;
+    }
+    return n ? std::sqrt(sum / n) : kNaN;
+  };
+  // Fits frame f from `pose`, the frame before's result.
   auto solve = [&](int f, Pose& pose) {
     if (fit.VisibleCount(f) < kMinMarkers) {
       held.push_back(f);
     } else {
       const std::vector<double> hold = pose.angles;
       out.iterations += fit.Solve(f, hold, pose);
+      // Lost (the markers missed by more than the rejection distance): the frame's own
+      // segment-frame pose may be nearer than where the frames before led.
+      if (rms_of(f, pose) > options.reject_m && Finite(start.root[f])) {
+        Pose fresh = start_pose(f);
+        out.iterations += fit.Solve(f, hold, fresh);
+        if (fit.FinalCost(f, hold, fresh) < fit.FinalCost(f, hold, pose)) pose = std::move(fresh);
+      }
     }
     t.root[f] = kinematics.RootPose(pose.root);
     std::copy(pose.angles.begin(), pose.angles.end(),
               t.angles.begin() + static_cast<std::ptrdiff_t>(f) * h);
-    fit.Distances(f, pose, distances);
-    double sum = 0.0;
-    int n = 0;
+    out.rms_m[f] = rms_of(f, pose);  // leaves `distances` at the final pose
     for (std::size_t k = 0; k < distances.size(); ++k) {
-      if (std::isnan(distances[k])) continue;
-      sum += distances[k] * distances[k];
-      ++n;
-      if (distances[k] > options.reject_m) {
-        const int marker = fit.fitted_index()[k];
-        ++out.rejected[marker];
-        rejected_frames[marker].push_back(f);
-      }
+      if (!(distances[k] > options.reject_m)) continue;
+      const int marker = fit.fitted_index()[k];
+      ++out.rejected[marker];
+      rejected_frames[marker].push_back(f);
     }
-    if (n > 0) out.rms_m[f] = std::sqrt(sum / n);
   };
 
   if (frames > 0) {

@@ -37,7 +37,7 @@ struct MarkerIkOptions {
   /// Gauss–Newton steps per frame at most; a frame stops earlier once a step moves every marker
   /// by less than `tolerance_m`.
   int max_iterations = 12;
-  double tolerance_m = 1e-7;
+  double tolerance_m = 1e-5;
 
   /// Throws InputError naming the bad option.
   void Validate() const;
