@@ -171,6 +171,9 @@ TEST_F(RunReportTest, NotesAreTheStagesMessagesInTheWordsOfRunLog) {
   fs::create_directories(folder);
   RunOptions options;
   options.synth.capture.capture = (*dir_ / "gappy" / "capture.c3d").string();
+  // The segment-frame trajectory leaves the root unknown where the pelvis is hidden, so the
+  // replay has gaps to bridge and a note of its own (the marker fit places the root everywhere).
+  options.synth.angles = synth::AngleSource::kSegments;
   std::ostringstream err;
   RunIntoFolder(options, folder, err);
 

@@ -20,7 +20,16 @@ struct ModelMarker {
   int segment = 0;
   int column = 0;  // in WorldMarkers
   Eigen::Vector3d reference = Eigen::Vector3d::Zero();
+  int skeleton_index = 0;  // in Skeleton::markers
 };
+
+// The unknowns of one frame are the root's 6 and the hinges: 33 for the default topology, and
+// no more than 3 per joint of 15 segments in any. Fixed-capacity matrices keep the per-frame
+// solve off the heap.
+constexpr int kMaxUnknowns = 6 + 3 * 14;
+using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
+using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
+
 
 // One frame's unknowns: the root body's displacement and the hinge angles.
 struct Pose {
@@ -36,9 +45,10 @@ class FrameFit {
       const int column = markers.find(m.label);
       const int segment = kinematics_.SegmentIndex(m.segment);
       if (column < 0 || segment < 0) continue;
-      model_.push_back({segment, column, skeleton.MarkerReference(m)});
-      fitted_index_.push_back(static_cast<int>(&m - skeleton.markers.data()));
+      model_.push_back({segment, column, skeleton.MarkerReference(m),
+                        static_cast<int>(&m - skeleton.markers.data())});
     }
+    for (const ModelMarker& m : model_) fitted_index_.push_back(m.skeleton_index);
     const int h = kinematics_.HingeCount();
     lower_.assign(h, -std::numeric_limits<double>::infinity());
     upper_.assign(h, std::numeric_limits<double>::infinity());
@@ -47,6 +57,9 @@ class FrameFit {
       for (const HingeRange& range : joint.hinge_ranges) {
         const auto at = std::find(hinges.begin(), hinges.end(), range.hinge);
         if (at == hinges.end()) continue;
+        // A range a turn wide or more (angles that wrapped in the segment-frame solution) limits
+        // nothing a hinge can reach.
+        if (range.max - range.min + 2 * options.range_margin_rad >= 2 * M_PI) continue;
         lower_[at - hinges.begin()] = range.min - options.range_margin_rad;
         upper_[at - hinges.begin()] = range.max + options.range_margin_rad;
       }
@@ -64,6 +77,19 @@ class FrameFit {
     int n = 0;
     for (const ModelMarker& m : model_) n += markers_.Visible(frame, m.column);
     return n;
+  }
+
+  // Each angle moved by whole turns to the branch nearest `near` (the same rotation about its
+  // hinge), then into its range. `near` null: nearest the range's middle, or zero for a hinge
+  // without one.
+  void Branch(std::vector<double>& angles, const std::vector<double>* near) const {
+    for (std::size_t k = 0; k < angles.size(); ++k) {
+      const double centre = near                      ? (*near)[k]
+                            : std::isfinite(lower_[k]) ? 0.5 * (lower_[k] + upper_[k])
+                                                       : 0.0;
+      angles[k] = centre + std::remainder(angles[k] - centre, 2 * M_PI);
+    }
+    Clamp(angles);
   }
 
   void Clamp(std::vector<double>& angles) const {
@@ -108,8 +134,8 @@ class FrameFit {
         damped_.diagonal() += lambda * (normal_.diagonal().array() + 1e-9).matrix();
         ldlt_.compute(damped_);
         step_ = -ldlt_.solve(gradient_);
-        const Eigen::VectorXd& step = step_;
-        Pose next;
+        const Vector& step = step_;
+        Pose& next = next_;
         next.root = SkeletonKinematics::StepRoot(pose.root, step.head<3>(), step.segment<3>(3),
                                                  pose.root.translation);
         next.angles = pose.angles;
@@ -120,7 +146,7 @@ class FrameFit {
         if (next_cost <= cost) {
           // A body's size is about a metre, so radians move markers by about as many metres.
           const double moved = step.norm();
-          pose = std::move(next);
+          std::swap(pose, next);
           cost = next_cost;
           lambda = std::max(lambda * 0.1, 1e-9);
           accepted = true;
@@ -171,35 +197,42 @@ class FrameFit {
   }
 
   // Gauss–Newton normal equations of the Cauchy loss by iterative reweighting: each marker's
-  // rows weighted by ρ'(d²) = 1 / (1 + d²/s²). The markers' rows are stacked into one Jacobian so
-  // JᵀJ is a single symmetric rank update (upper triangle only) instead of a product per marker.
+  // rows weighted by ρ'(d²) = 1 / (1 + d²/s²). A marker moves with the root and the hinges of its
+  // own chain only (at most 15 of the unknowns), so its rows are added column pair by column
+  // pair into the upper triangle: a fraction of the work of one dense product over all rows.
+  // state_ must be `pose`'s: Minimize only calls this right after Cost posed it.
   void BuildNormalEquations(int frame, const std::vector<double>& hold, const Pose& pose) {
-    kinematics_.Pose(pose.root, pose.angles.data(), state_);
+    normal_.setZero();
+    gradient_.setZero();
     const double s2 = scale2_;
     const Eigen::Vector3d pivot = pose.root.translation;
-    jacobian_.setZero(3 * static_cast<Eigen::Index>(model_.size()), normal_.cols());
-    residual_.setZero(jacobian_.rows());
-    Eigen::Index row = 0;
     for (const ModelMarker& m : model_) {
       if (!markers_.Visible(frame, m.column)) continue;
       const Eigen::Vector3d p = state_.segments[m.segment](m.reference);
       const Eigen::Vector3d r = p - markers_.position(frame, m.column);
-      const double w = std::sqrt(1.0 / (1.0 + r.squaredNorm() / s2));
-      auto j = jacobian_.middleRows<3>(row);
-      j.leftCols<3>().diagonal().setConstant(w);
-      const Eigen::Vector3d a = w * (p - pivot);
-      j.block<3, 3>(0, 3) << 0, a.z(), -a.y(), -a.z(), 0, a.x(), a.y(), -a.x(), 0;
-      for (int hinge : kinematics_.HingesMoving(m.segment)) {
-        j.col(6 + hinge) =
-            w * state_.hinge_axes[hinge].cross(p - state_.hinge_points[hinge]);
+      const double w = 1.0 / (1.0 + r.squaredNorm() / s2);
+      const std::vector<int>& hinges = kinematics_.HingesMoving(m.segment);
+      const int n = 6 + static_cast<int>(hinges.size());
+      columns_.resize(n);
+      index_.resize(n);
+      const Eigen::Vector3d a = p - pivot;
+      for (int c = 0; c < 3; ++c) {
+        columns_[c] = Eigen::Vector3d::Unit(c);
+        columns_[3 + c] = Eigen::Vector3d::Unit(c).cross(a);  // ω_c × (p − pivot)
+        index_[c] = c;
+        index_[3 + c] = 3 + c;
       }
-      residual_.segment<3>(row) = w * r;
-      row += 3;
+      for (int c = 6; c < n; ++c) {
+        const int hinge = hinges[c - 6];
+        columns_[c] = state_.hinge_axes[hinge].cross(p - state_.hinge_points[hinge]);
+        index_[c] = 6 + hinge;
+      }
+      for (int c = 0; c < n; ++c) {
+        const Eigen::Vector3d wc = w * columns_[c];
+        gradient_[index_[c]] += wc.dot(r);
+        for (int d = c; d < n; ++d) normal_(index_[c], index_[d]) += wc.dot(columns_[d]);
+      }
     }
-    const auto used = jacobian_.topRows(row);
-    normal_.setZero();
-    normal_.selfadjointView<Eigen::Upper>().rankUpdate(used.transpose());
-    gradient_.noalias() = used.transpose() * residual_.head(row);
     const double w2 = options_.hold_m_per_rad * options_.hold_m_per_rad;
     for (std::size_t k = 0; k < hold.size(); ++k) {
       normal_(6 + k, 6 + k) += w2;
@@ -214,12 +247,12 @@ class FrameFit {
   std::vector<int> fitted_index_;
   std::vector<double> lower_, upper_;
   KinematicState state_;
-  Eigen::MatrixXd normal_;
-  Eigen::VectorXd gradient_;
-  Eigen::MatrixXd jacobian_, damped_;
-  Eigen::LDLT<Eigen::MatrixXd, Eigen::Upper> ldlt_;
-  Eigen::VectorXd step_;
-  Eigen::VectorXd residual_;
+  Matrix normal_, damped_;
+  Vector gradient_, step_;
+  Eigen::LDLT<Matrix, Eigen::Upper> ldlt_;
+  Pose next_;
+  std::vector<Eigen::Vector3d> columns_;
+  std::vector<int> index_;
   double scale2_ = 0.0;
   std::vector<double> distances_, seen_;
 };
@@ -296,7 +329,7 @@ MarkerIkResult SolveMarkerIk(const Skeleton& skeleton, const WorldMarkers& marke
     pose.angles.assign(start.angles.begin() + static_cast<std::ptrdiff_t>(f) * h,
                        start.angles.begin() + static_cast<std::ptrdiff_t>(f + 1) * h);
     for (double& a : pose.angles) a = std::isfinite(a) ? a : 0.0;
-    fit.Clamp(pose.angles);
+    fit.Branch(pose.angles, nullptr);
     return pose;
   };
   std::vector<double> distances;
@@ -321,6 +354,7 @@ MarkerIkResult SolveMarkerIk(const Skeleton& skeleton, const WorldMarkers& marke
       // segment-frame pose may be nearer than where the frames before led.
       if (rms_of(f, pose) > options.reject_m && Finite(start.root[f])) {
         Pose fresh = start_pose(f);
+        fit.Branch(fresh.angles, &hold);  // the same turns as the frames before: no 2π step
         out.iterations += fit.Solve(f, hold, fresh);
         if (fit.FinalCost(f, hold, fresh) < fit.FinalCost(f, hold, pose)) pose = std::move(fresh);
       }
@@ -328,6 +362,7 @@ MarkerIkResult SolveMarkerIk(const Skeleton& skeleton, const WorldMarkers& marke
     t.root[f] = kinematics.RootPose(pose.root);
     std::copy(pose.angles.begin(), pose.angles.end(),
               t.angles.begin() + static_cast<std::ptrdiff_t>(f) * h);
+    if (!held.empty() && held.back() == f) return;  // not fitted: no fit error to speak of
     out.rms_m[f] = rms_of(f, pose);  // leaves `distances` at the final pose
     for (std::size_t k = 0; k < distances.size(); ++k) {
       if (!(distances[k] > options.reject_m)) continue;

@@ -11,8 +11,11 @@
 /// - a missing marker is simply absent;
 /// - every hinge is pulled weakly towards its value in the previous frame, so a segment with
 ///   fewer than three visible markers is held by its joints instead of drifting;
-/// - hinge angles stay inside the range synthesis observed, widened by `range_margin_rad`;
-/// - each frame starts from the previous one (angles continuous, never a 2π wrap).
+/// - hinge angles stay inside the range synthesis observed, widened by `range_margin_rad` (a range
+///   a turn wide or more, from angles that wrapped, limits nothing);
+/// - each frame starts from the previous one, so angles are continuous; a pose taken from `start`
+///   is first moved by whole turns per hinge to the branch of the frames before (or of the range),
+///   so the series never steps by 2π.
 
 #include <humsynth/synth/model/skeleton.h>
 #include <humsynth/synth/model/trajectory.h>
@@ -37,7 +40,7 @@ struct MarkerIkOptions {
   /// Gauss–Newton steps per frame at most; a frame stops earlier once a step moves every marker
   /// by less than `tolerance_m`.
   int max_iterations = 12;
-  double tolerance_m = 1e-5;
+  double tolerance_m = 1e-4;
 
   /// Throws InputError naming the bad option.
   void Validate() const;
@@ -48,7 +51,7 @@ struct MarkerIkResult {
   /// trajectory.csv holds it) and the angles of every frame.
   Trajectory trajectory;
   /// Per frame: rms distance between the model's and the captured markers over the markers
-  /// visible there (NaN where none is), metres.
+  /// visible there, metres; NaN where none is and in held frames (not fitted).
   std::vector<double> rms_m;
   /// Per Skeleton::markers entry: samples farther than reject_m after the fit.
   std::vector<int> rejected;
