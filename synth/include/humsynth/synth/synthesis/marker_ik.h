@@ -35,8 +35,10 @@ struct MarkerIkOptions {
   /// Weight of the pull towards the previous frame's angles, as metres of marker distance per
   /// radian: small against any marker that sees the hinge, enough to hold one none does.
   double hold_m_per_rad = 1e-3;
-  /// Added on both sides of each hinge's observed range (SkeletonJoint::hinge_ranges).
-  double range_margin_rad = 0.2;
+  /// Added on both sides of each hinge's observed range (SkeletonJoint::hinge_ranges). That range
+  /// comes from the segment frames, whose decomposition into angles can differ from the whole-body
+  /// fit's near an S joint's gimbal lock: a narrow margin holds a hinge at its limit there.
+  double range_margin_rad = 0.5;
   /// Gauss–Newton steps per frame at most; a frame stops earlier once a step moves every marker
   /// by less than `tolerance_m`.
   int max_iterations = 12;
