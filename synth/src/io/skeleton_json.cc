@@ -3,6 +3,7 @@
 #include <humsynth/synth/io/skeleton_json.h>
 
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "base/internal/text_format.h"
 
@@ -67,6 +68,35 @@ class Reader {
   std::string path_;
 };
 
+// `markers`: label → {segment, local, site}, read in the file's order (ordered_json keeps it).
+void ReadMarkers(const Reader& r, const Json& markers, Skeleton& skeleton) {
+  if (!markers.is_object())
+    r.Fail("markers", "expected an object of label → {segment, local, site}");
+  std::set<std::string> segments, sites;
+  for (const SegmentDef& s : skeleton.segments) segments.insert(s.name);
+  for (const auto& [label, m] : markers.items()) {
+    const std::string where = "markers[\"" + label + "\"]";
+    if (label.empty()) r.Fail(where, "expected a marker label, got an empty one");
+    SkeletonMarker marker;
+    marker.label = label;
+    marker.segment = r.String(m, "segment", where);
+    if (!segments.count(marker.segment)) {
+      r.Fail(where + ".segment", "'" + marker.segment + "' is not a segment of this skeleton");
+    }
+    marker.local = r.Vector(r.Field(m, "local", where), where + ".local");
+    marker.site = r.String(m, "site", where);
+    if (!IsMarkerSiteName(marker.site)) {
+      r.Fail(where + ".site", "'" + marker.site +
+                                  "' is not a marker site name (marker_ and then letters, digits, "
+                                  "'_', '.' or '-')");
+    }
+    if (!sites.insert(marker.site).second) {
+      r.Fail(where + ".site", "'" + marker.site + "' is another marker's site too");
+    }
+    skeleton.markers.push_back(std::move(marker));
+  }
+}
+
 }  // namespace
 
 std::string SkeletonToJson(const Skeleton& skeleton) {
@@ -115,6 +145,14 @@ std::string SkeletonToJson(const Skeleton& skeleton) {
     }
     joint["observability"] = j.observability;
     doc["joints"].push_back(std::move(joint));
+  }
+  if (!skeleton.markers.empty()) {
+    // Keyed by label, in the skeleton's order (the marker set's); ordered_json keeps it.
+    Json markers = Json::object();
+    for (const SkeletonMarker& m : skeleton.markers) {
+      markers[m.label] = {{"segment", m.segment}, {"local", Vec(m.local)}, {"site", m.site}};
+    }
+    doc["markers"] = std::move(markers);
   }
   return doc.dump(2) + "\n";
 }
@@ -210,6 +248,7 @@ Skeleton ParseSkeleton(const std::string& text, const std::string& path) {
     }
     skeleton.joints.push_back(std::move(joint));
   }
+  if (doc.contains("markers")) ReadMarkers(r, doc["markers"], skeleton);
   return skeleton;
 }
 

@@ -60,4 +60,14 @@ std::string MarkerSiteName(const std::string& label, const std::vector<std::stri
   return name;
 }
 
+bool IsMarkerSiteName(const std::string& site) {
+  const std::string prefix = "marker_";
+  auto kept = [](char c) {  // the characters MarkerSiteName keeps
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '.' || c == '-';
+  };
+  return site.size() > prefix.size() && site.compare(0, prefix.size(), prefix) == 0 &&
+         std::all_of(site.begin(), site.end(), kept);
+}
+
 }  // namespace humsynth::synth

@@ -93,6 +93,80 @@ TEST(Skeleton, FrameSitesRoundTripAndBadOnesAreNamed) {
   EXPECT_EQ(ParseSkeleton(doc.dump(), "sk.json").frame_sites.size(), 14u);  // optional
 }
 
+// Three markers on the true skeleton, in an order that is not alphabetical, at positions with no
+// short decimal form.
+Skeleton WithMarkers() {
+  Skeleton s = Truth();
+  s.markers = {
+      {"RASI", "pelvis", Eigen::Vector3d(0.1 / 3.0, -std::sqrt(2.0) / 10.0, 1e-17), "marker_RASI"},
+      {"L ELB", "upper_arm_l", Eigen::Vector3d(-0.02, 1.0 / 7.0, -0.3), "marker_L_ELB"},
+      {"C7", "thorax", Eigen::Vector3d(std::exp(-3.0), 0.0, 0.25), "marker_C7"}};
+  return s;
+}
+
+TEST(Skeleton, MarkersRoundTripExactlyInTheirOrder) {
+  const Skeleton s = WithMarkers();
+  const std::string text = SkeletonToJson(s);
+  const auto doc = nlohmann::ordered_json::parse(text);
+  ASSERT_TRUE(doc.at("markers").is_object());
+  EXPECT_EQ(doc["markers"].begin().key(), "RASI");  // the skeleton's order, not alphabetical
+  EXPECT_EQ(doc["markers"]["L ELB"]["site"], "marker_L_ELB");
+  EXPECT_EQ(doc["markers"]["C7"]["segment"], "thorax");
+  const Skeleton back = ParseSkeleton(text, "skeleton.json");
+  ASSERT_EQ(back.markers.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(back.markers[k].label, s.markers[k].label);
+    EXPECT_EQ(back.markers[k].segment, s.markers[k].segment);
+    EXPECT_EQ(back.markers[k].local, s.markers[k].local);  // bit-exact: 17 digits
+    EXPECT_EQ(back.markers[k].site, s.markers[k].site);
+  }
+  // A skeleton without markers writes no key, and a file without one reads as before.
+  EXPECT_FALSE(nlohmann::json::parse(SkeletonToJson(Truth())).contains("markers"));
+  EXPECT_TRUE(ParseSkeleton(SkeletonToJson(Truth()), "skeleton.json").markers.empty());
+}
+
+TEST(Skeleton, BadMarkersNameTheField) {
+  const auto good = nlohmann::ordered_json::parse(SkeletonToJson(WithMarkers()));
+  auto message = [](const nlohmann::ordered_json& doc) {
+    try {
+      ParseSkeleton(doc.dump(), "sk.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  auto doc = good;
+  doc["markers"] = nlohmann::ordered_json::array();
+  EXPECT_THAT(message(doc), HasSubstr("sk.json: markers: expected an object"));
+  doc = good;
+  doc["markers"]["C7"]["local"] = {0.1, 0.2};
+  EXPECT_THAT(message(doc), HasSubstr("sk.json: markers[\"C7\"].local: expected [x, y, z]"));
+  doc = good;
+  doc["markers"]["C7"]["local"][2] = "up";
+  EXPECT_THAT(message(doc), HasSubstr("sk.json: markers[\"C7\"].local[2]: expected a number"));
+  doc = good;
+  doc["markers"]["RASI"].erase("segment");
+  EXPECT_THAT(message(doc), HasSubstr("sk.json: markers[\"RASI\"]: missing \"segment\""));
+  doc = good;
+  doc["markers"]["RASI"]["segment"] = "tail";
+  EXPECT_THAT(message(doc), HasSubstr("sk.json: markers[\"RASI\"].segment: 'tail' is not a "
+                                      "segment of this skeleton"));
+  doc = good;
+  doc["markers"]["RASI"]["site"] = 7;
+  EXPECT_THAT(message(doc), HasSubstr("sk.json: markers[\"RASI\"].site: expected a string"));
+  doc = good;
+  doc["markers"]["RASI"]["site"] = "RASI";
+  EXPECT_THAT(message(doc), HasSubstr("sk.json: markers[\"RASI\"].site: 'RASI' is not a marker "
+                                      "site name"));
+  doc = good;
+  doc["markers"]["C7"]["site"] = "marker_RASI";
+  EXPECT_THAT(message(doc), HasSubstr("sk.json: markers[\"C7\"].site: 'marker_RASI' is another "
+                                      "marker's site too"));
+  doc = good;
+  doc["markers"]["C7"] = "thorax";
+  EXPECT_THAT(message(doc), HasSubstr("sk.json: markers[\"C7\"]: missing \"segment\""));
+}
+
 TEST(Skeleton, FollowsTheDesignedFormat) {
   const auto doc = nlohmann::json::parse(SkeletonToJson(Truth()));
   EXPECT_EQ(doc["format"], "humsynth.skeleton/1");

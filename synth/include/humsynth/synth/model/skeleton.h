@@ -114,5 +114,7 @@ struct Skeleton {
 /// `marker_<label>` with every character outside [A-Za-z0-9_.-] replaced by '_', and `_2`, `_3`,
 /// … appended until it differs from every name in `taken`.
 std::string MarkerSiteName(const std::string& label, const std::vector<std::string>& taken);
+/// Whether `site` is a name MarkerSiteName can give: `marker_` then one or more of [A-Za-z0-9_.-].
+bool IsMarkerSiteName(const std::string& site);
 
 }  // namespace humsynth::synth
