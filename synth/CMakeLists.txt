@@ -29,6 +29,7 @@ humsynth_add_library(synth
     src/framing/segment_fit.cc
     src/framing/two_marker_segments.cc
     src/io/csv_reader.cc
+    src/io/markers_csv.cc
     src/io/segments_csv.cc
     src/io/skeleton_json.cc
     src/io/topology_file.cc

@@ -18,6 +18,7 @@ humsynth_add_test(synth_test
     synth/capture/trc_test.cc
     synth/framing/segment_fit_test.cc
     synth/framing/shared_segment_frames_test.cc
+    synth/io/markers_csv_test.cc
     synth/io/segments_csv_test.cc
     synth/io/skeleton_json_test.cc
     synth/io/trajectory_csv_test.cc
