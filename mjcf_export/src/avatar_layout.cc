@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace humsynth::mjcf_export::internal {
@@ -437,6 +438,29 @@ void AddHinges(const AvatarOptions& options, Tree& tree) {
 
 }  // namespace
 
+// Each marker on its segment's body. SkeletonMarker::local is measured from BodyOrigin, which is
+// where PlaceSegments puts the body's origin, along the world's axes at the reference.
+void AddMarkers(const synth::Skeleton& skeleton, const Validator& check, AvatarLayout& layout) {
+  std::set<std::string> sites;
+  for (const synth::SkeletonMarker& m : skeleton.markers) {
+    const std::string name = "marker '" + m.label + "'";
+    const auto body = std::find_if(layout.bodies.begin(), layout.bodies.end(),
+                                   [&](const AvatarBody& b) { return b.name == m.segment; });
+    if (body == layout.bodies.end()) {
+      check.Fail(name + ": segment '" + m.segment + "' is not in the skeleton");
+    }
+    if (!synth::IsMarkerSiteName(m.site)) {
+      check.Fail(name + ": site '" + m.site +
+                 "' is not marker_ followed by letters, digits, '_', '.' or '-'");
+    }
+    if (!sites.insert(m.site).second) {
+      check.Fail(name + ": site '" + m.site + "' is another marker's too");
+    }
+    check.Point(m.local, name + ": local position");
+    body->markers.push_back({m.site, m.local});
+  }
+}
+
 AvatarLayout LayOutAvatar(const synth::Skeleton& skeleton, const AvatarOptions& options) {
   options.Validate();
   const Validator check(skeleton);
@@ -444,6 +468,7 @@ AvatarLayout LayOutAvatar(const synth::Skeleton& skeleton, const AvatarOptions& 
   tree.layout = BuildTree(skeleton, check, tree.proximal_joint);
   tree.layout.lateral_world = Lateral(skeleton);
   PlaceSegments(skeleton, options, tree);
+  AddMarkers(skeleton, check, tree.layout);
   AddMassAndCapsules(options, tree);
   AddHinges(options, tree);
   return std::move(tree.layout);

@@ -21,6 +21,12 @@ constexpr double kCameraDistanceM = 3.5;
 constexpr double kSiteRadiusM = 0.012;
 constexpr const char* kFrameSiteRgba = "0.9 0.2 0.2 1";
 constexpr const char* kEndSiteRgba = "0.2 0.8 0.3 1";
+// Marker sites: the size of a common 14-16 mm retro-reflective marker, yellow against the skin
+// and the other sites, in a site group of their own, which a viewer shows by default (MuJoCo
+// draws groups 0-2 unless told otherwise) and can hide alone.
+constexpr double kMarkerRadiusM = 0.008;
+constexpr const char* kMarkerRgba = "1 0.85 0.1 1";
+constexpr const char* kMarkerGroup = "2";
 constexpr const char* kSkinRgba = "0.85 0.65 0.5 1";
 
 std::string Vec(const Eigen::Vector3d& v) {
@@ -209,6 +215,14 @@ class AvatarWriter {
       AddSite(e, end, frame.point(*body.chain_end_world), Eigen::Quaterniond::Identity(),
               kEndSiteRgba);
       sites_.push_back(end);
+    }
+    for (const internal::AvatarMarker& marker : body.markers) {
+      XMLElement* site = Add(e, "site");
+      Set(site, "name", marker.site);
+      Set(site, "pos", Vec(frame.direction(marker.offset_world)));
+      Set(site, "size", FormatNumber(kMarkerRadiusM));
+      Set(site, "group", kMarkerGroup);
+      Set(site, "rgba", kMarkerRgba);
     }
     for (int child : body.children) WriteBody(e, child);
   }

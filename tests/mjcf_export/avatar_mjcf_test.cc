@@ -258,6 +258,71 @@ TEST(AvatarToMjcf, MalformedInputIsAnInputErrorNamingThePlace) {
                       {Truth().source}));
 }
 
+// The truth with three markers: on the pelvis (whose body takes its frame site's rotation), on a
+// forearm, and one with a label the site name had to change.
+Skeleton WithMarkers() {
+  Skeleton s = Truth();
+  s.frame_sites["pelvis"] = synth::DualQuaterniond::FromRotationTranslation(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ())),
+      s.frame_sites.at("pelvis").translation());
+  s.markers = {{"LASI", "pelvis", Eigen::Vector3d(0.1, 0.12, 0.05), "marker_LASI"},
+               {"L.WRA", "forearm_l", Eigen::Vector3d(0.02, -0.01, -0.2), "marker_L.WRA"},
+               {"Sub:RFHD", "head", Eigen::Vector3d(0.08, -0.05, 0.1), "marker_Sub_RFHD"}};
+  return s;
+}
+
+TEST(AvatarToMjcf, MarkersAreSitesOfTheirOwnGroupOnTheirSegmentsBodies) {
+  const Skeleton s = WithMarkers();
+  tinyxml2::XMLDocument doc;
+  const tinyxml2::XMLElement* root = ParseMujocoRoot(AvatarToMjcf(s), doc);
+  ASSERT_NE(root, nullptr);
+  for (const synth::SkeletonMarker& m : s.markers) {
+    SCOPED_TRACE(m.label);
+    const tinyxml2::XMLElement* site = FindNamed(root, "site", m.site);
+    ASSERT_NE(site, nullptr);
+    const auto* body = static_cast<const tinyxml2::XMLElement*>(site->Parent());
+    EXPECT_STREQ(body->Attribute("name"), m.segment.c_str());
+    EXPECT_STREQ(site->Attribute("group"), "2");
+    EXPECT_NE(site->Attribute("rgba"), nullptr);
+    EXPECT_EQ(site->Attribute("quat"), nullptr);
+    // No sensor: the replay reads site_xpos; the frame sites' sensors stay as they were.
+    EXPECT_EQ(FindNamed(root, "framepos", m.site + "_pos"), nullptr);
+  }
+  // A world-aligned body holds `local` as it stands (17 digits: exact); the pelvis, turned by its
+  // frame site's 0.1 rad about z, holds it turned back: the exporter's quaternion and this
+  // angle-axis rotation round differently, by ~1e-17 of 0.17 m.
+  EXPECT_EQ(Numbers(FindNamed(root, "site", "marker_L.WRA")->Attribute("pos")),
+            (std::vector<double>{0.02, -0.01, -0.2}));
+  const std::vector<double> lasi =
+      Numbers(FindNamed(root, "site", "marker_LASI")->Attribute("pos"));
+  ASSERT_EQ(lasi.size(), 3u);
+  const Eigen::Vector3d expected =
+      Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0.1, 0.12, 0.05);
+  EXPECT_TRUE(
+      humsynth::testing::MatrixNear(Eigen::Vector3d(lasi[0], lasi[1], lasi[2]), expected, 1e-15));
+  // A skeleton without markers has no marker site.
+  EXPECT_EQ(AvatarToMjcf(Truth()).find("marker_"), std::string::npos);
+}
+
+TEST(AvatarToMjcf, MarkersThatCannotBeSitesAreRefusedByName) {
+  auto refused = [](const std::function<void(Skeleton&)>& spoil,
+                    const std::vector<std::string>& parts) {
+    Skeleton s = WithMarkers();
+    spoil(s);
+    return humsynth::testing::ThrowsInputErrorWith([&] { AvatarToMjcf(s); }, parts);
+  };
+  EXPECT_TRUE(refused([](Skeleton& s) { s.markers[1].segment = "tail"; },
+                      {"marker 'L.WRA'", "segment 'tail' is not in the skeleton"}));
+  EXPECT_TRUE(refused([](Skeleton& s) { s.markers[1].site = "pelvis_frame"; },
+                      {"marker 'L.WRA'", "site 'pelvis_frame'", "marker_"}));
+  EXPECT_TRUE(refused([](Skeleton& s) { s.markers[1].site = "marker_L WRA"; },
+                      {"marker 'L.WRA'", "site 'marker_L WRA'"}));
+  EXPECT_TRUE(refused([](Skeleton& s) { s.markers[2].site = "marker_LASI"; },
+                      {"marker 'Sub:RFHD'", "site 'marker_LASI' is another marker's too"}));
+  EXPECT_TRUE(refused([](Skeleton& s) { s.markers[0].local.x() = std::nan(""); },
+                      {"marker 'LASI'", "local position", "not finite"}));
+}
+
 TEST(SceneMjcf, IncludesTheNamedAvatarAndHasAFloorAndLight) {
   tinyxml2::XMLDocument doc;
   ASSERT_EQ(doc.Parse(SceneMjcf().c_str()), tinyxml2::XML_SUCCESS);

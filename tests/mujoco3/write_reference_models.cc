@@ -1,6 +1,7 @@
-// Writes the models the MuJoCo 3.x test loads (a generated performer's true skeleton, whole and
-// legs only, each as avatar.xml + scene.xml) and reference.json: what MuJoCo 2.2.2 makes of each
-// (counts, total mass, site positions at the keyframe), for load_mjcf.mjs to compare with.
+// Writes the models the MuJoCo 3.x test loads (a generated performer's true skeleton, whole, legs
+// only and whole with markers, each as avatar.xml + scene.xml) and reference.json: what
+// MuJoCo 2.2.2 makes of each (counts, total mass, site positions at the keyframe), for
+// load_mjcf.mjs to compare with.
 //
 //   write_reference_models DIR
 //
@@ -31,6 +32,24 @@ Skeleton Legs(Skeleton s) {
   s.joints.erase(std::remove_if(s.joints.begin(), s.joints.end(),
                                 [&](const auto& j) { return !keep.count(j.child); }),
                  s.joints.end());
+  return s;
+}
+
+// A marker on every segment, one with a label its site name had to change: the marker sites
+// (their own group) must load in MuJoCo 3 too, at the same positions.
+Skeleton WithMarkers(Skeleton s) {
+  std::vector<std::string> sites;
+  double k = 0.0;
+  for (const humsynth::synth::SegmentDef& segment : s.segments) {
+    humsynth::synth::SkeletonMarker m;
+    m.label = segment.name + (k == 0.0 ? ":ASI" : "_m");
+    m.segment = segment.name;
+    m.local = Eigen::Vector3d(0.05 - 0.01 * k, 0.03, -0.02 + 0.005 * k);
+    m.site = humsynth::synth::MarkerSiteName(m.label, sites);
+    sites.push_back(m.site);
+    s.markers.push_back(m);
+    k += 1.0;
+  }
   return s;
 }
 
@@ -76,8 +95,8 @@ int main(int argc, char** argv) {
     nlohmann::ordered_json reference;
     reference["mujoco_version"] = humsynth::sim::MujocoVersionString();
     reference["models"] = nlohmann::ordered_json::array();
-    for (const auto& [name, skeleton] :
-         {std::pair{"whole", truth}, std::pair{"legs", Legs(truth)}}) {
+    for (const auto& [name, skeleton] : {std::pair{"whole", truth}, std::pair{"legs", Legs(truth)},
+                                         std::pair{"markers", WithMarkers(truth)}}) {
       const std::filesystem::path dir = std::filesystem::path(argv[1]) / name;
       std::filesystem::create_directories(dir);
       humsynth::mjcf_export::WriteAvatar((dir / "avatar.xml").string(), skeleton);

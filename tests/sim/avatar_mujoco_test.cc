@@ -278,6 +278,62 @@ TEST_F(Avatar, MujocoPosesEqualTheSkeletonsKinematicsAtRandomPoses) {
   }
 }
 
+// Markers on every segment of the truth, whose frame sites are turned a little (so the pelvis
+// body is too): each marker site loads (no MuJoCo warning, the fixture checks), rides on its
+// segment's body in group 2, sits at Skeleton::MarkerReference at the reference pose and moves
+// with its segment's displacement at random poses, to the tolerance of the frame sites.
+TEST_F(Avatar, MarkerSitesSitAtTheirReferenceAndMoveWithTheirSegments) {
+  Skeleton s = Truth();
+  humsynth::testing::Sampler sampler;
+  for (auto& [segment, site] : s.frame_sites) {
+    const Eigen::Quaterniond tilt(Eigen::AngleAxisd(0.05, sampler.UnitVector()));
+    site = DualQuaterniond::FromRotationTranslation(tilt, site.translation());
+  }
+  std::vector<std::string> sites;
+  for (const auto& segment : s.segments) {
+    synth::SkeletonMarker m;
+    m.label = segment.name + " marker";
+    m.segment = segment.name;
+    m.local = Eigen::Vector3d(sampler.Uniform(-0.1, 0.1), sampler.Uniform(-0.1, 0.1),
+                              sampler.Uniform(-0.2, 0.1));
+    m.site = synth::MarkerSiteName(m.label, sites);
+    sites.push_back(m.site);
+    s.markers.push_back(m);
+  }
+  ModelPtr m = Load(s);
+  EXPECT_EQ(m->nsite, 20 + 15);
+  EXPECT_EQ(m->nsensor, 2 * 20);  // the markers have none
+  DataPtr d = MakeData(*m);
+  mj_kinematics(m.get(), d.get());
+  for (const synth::SkeletonMarker& marker : s.markers) {
+    const int site = RequireId(*m, mjOBJ_SITE, marker.site);
+    EXPECT_EQ(m->site_bodyid[site], RequireId(*m, mjOBJ_BODY, marker.segment)) << marker.label;
+    EXPECT_EQ(m->site_group[site], 2) << marker.label;
+    EXPECT_TRUE(
+        MatrixNear(Vec3(d->site_xpos + 3 * site), s.MarkerReference(marker), kKinematicsTol))
+        << marker.label;
+  }
+  for (int trial = 0; trial < 10; ++trial) {
+    const DualQuaterniond root = sampler.Displacement();
+    std::vector<double> angles(s.Dof());
+    for (double& a : angles) a = sampler.Uniform(-1.5, 1.5);
+    const Eigen::Vector3d p = root.translation();
+    const Eigen::Quaterniond& q = root.rotation();
+    const double qpos[7] = {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()};
+    std::copy(qpos, qpos + 7, d->qpos);
+    std::copy(angles.begin(), angles.end(), d->qpos + 7);
+    mj_kinematics(m.get(), d.get());
+    const auto moved = SegmentDisplacements(s, root, angles);
+    for (const synth::SkeletonMarker& marker : s.markers) {
+      const Eigen::Vector3d expected =
+          moved.at(marker.segment).transformPoint(s.MarkerReference(marker));
+      const int site = RequireId(*m, mjOBJ_SITE, marker.site);
+      EXPECT_TRUE(MatrixNear(Vec3(d->site_xpos + 3 * site), expected, kKinematicsTol))
+          << marker.label;
+    }
+  }
+}
+
 TEST_F(Avatar, SensorsReadTheSitePoses) {
   ModelPtr m = Load(Truth());
   DataPtr d = MakeData(*m);

@@ -27,6 +27,12 @@ struct AvatarCapsule {
   double radius = 0.0;
 };
 
+// A captured marker on its segment's body.
+struct AvatarMarker {
+  std::string site;
+  Eigen::Vector3d offset_world = Eigen::Vector3d::Zero();  // from the body's origin, world axes
+};
+
 struct AvatarBody {
   std::string name;
   int parent = -1;  // index into AvatarLayout::bodies
@@ -46,6 +52,7 @@ struct AvatarBody {
   std::vector<AvatarCapsule> capsules;
   synth::DualQuaterniond T_world_frame_site;
   std::optional<Eigen::Vector3d> chain_end_world;  // head, hands and feet only
+  std::vector<AvatarMarker> markers;               // in skeleton.markers order
 };
 
 struct AvatarLayout {

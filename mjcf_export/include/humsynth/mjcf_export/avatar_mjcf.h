@@ -37,6 +37,12 @@
 ///   segment without one) and chain ends `head_end`, `hand_l_end`, `hand_r_end`, `foot_l_end`,
 ///   `foot_r_end` where those segments exist, each with `framepos` and `framequat` sensors named
 ///   `<site>_pos` and `<site>_quat`.
+/// - A site per captured marker (Skeleton::markers), named as SkeletonMarker::site
+///   (`marker_<label>` made a valid, unique name; skeleton.json holds the label → site mapping),
+///   on its segment's body at the marker's reference position: `local` from the body's origin,
+///   which is Skeleton::BodyOrigin, along the world's axes. A yellow sphere 8 mm in radius in
+///   site group 2, so `mujoco-simulate` shows the model's markers (and its group toggles them
+///   alone); no sensors, since the replay reads their world positions (site_xpos) directly.
 /// - A camera `track` on the pelvis (mode trackcom) and a keyframe `reference` (full qpos, ctrl).
 ///
 /// Distal points: a segment's distal point is its child joint's centre (thorax: the neck; pelvis:
@@ -82,7 +88,8 @@ struct AvatarOptions {
 /// or option) for a non-finite or implausible number (MuJoCo loads `inf` silently), a hinge axis
 /// that is not unit, an axis count that does not fit the joint type, a segment tree that is not
 /// one tree rooted at a segment without parent, a segment outside the 15 of docs/file-formats.md,
-/// or a hinge range with min > max.
+/// a hinge range with min > max, or a marker on a segment the skeleton lacks, with a site that is
+/// not `marker_` then [A-Za-z0-9_.-] or that another marker has too.
 std::string AvatarToMjcf(const synth::Skeleton& skeleton, const AvatarOptions& options = {});
 
 /// AvatarToMjcf written to `path` whole or not at all (synth::WriteFileAtomically).
