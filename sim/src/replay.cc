@@ -112,6 +112,7 @@ ReplayRun StartRun(const ReplayBinding& b, ReplayMode mode, const ReplayOptions&
   run.root = options.root;
   run.gravity = options.gravity;
   run.targets = b.targets;
+  run.markers = b.marker_targets;
   run.hinges = b.trajectory.hinges;
   return run;
 }
@@ -335,6 +336,7 @@ class DynamicLoop {
       for (; frame_ < ref_.FrameCount(); ++frame_) {
         run.time_s.push_back(ref_.time(frame_));
         run.errors.insert(run.errors.end(), b_.targets.size(), {nan, nan, nan});
+        run.marker_errors.insert(run.marker_errors.end(), b_.marker_targets.size(), nan);
       }
     }
     if (!jumps_.empty()) {
@@ -436,6 +438,19 @@ void ReplayOptions::Validate() const {
   }
 }
 
+double ReplayRun::MarkerRms(std::size_t frame) const {
+  const std::size_t n = markers.size();
+  double sum_squares = 0.0;
+  int seen = 0;
+  for (std::size_t k = 0; k < n && (frame + 1) * n <= marker_errors.size(); ++k) {
+    const double d = marker_errors[frame * n + k];
+    if (std::isnan(d)) continue;
+    sum_squares += d * d;
+    ++seen;
+  }
+  return seen ? std::sqrt(sum_squares / seen) : std::nan("");
+}
+
 const std::map<std::string, std::vector<std::string>>& TrackingChains() {
   static const std::map<std::string, std::vector<std::string>> chains = {
       {"head", {"head", "head_end"}},
@@ -448,6 +463,11 @@ const std::map<std::string, std::vector<std::string>>& TrackingChains() {
 
 Replayer::Replayer(const mjModel& model, synth::Trajectory trajectory,
                    synth::SegmentFrames segments, ReplayFileNames files)
+    : Replayer(model, std::move(trajectory), std::move(segments), ReplayMarkers{},
+               std::move(files)) {}
+
+Replayer::Replayer(const mjModel& model, synth::Trajectory trajectory,
+                   synth::SegmentFrames segments, ReplayMarkers markers, ReplayFileNames files)
     : binding_(std::make_unique<ReplayBinding>()) {
   InstallMujocoHandlers();
   ReplayBinding& b = *binding_;
@@ -455,6 +475,7 @@ Replayer::Replayer(const mjModel& model, synth::Trajectory trajectory,
   if (!b.model) throw MujocoError("mj_copyModel failed");
   b.trajectory = std::move(trajectory);
   b.segments = std::move(segments);
+  b.markers = std::move(markers);
   b.files = std::move(files);
   internal::Bind(b);
 }
@@ -464,6 +485,7 @@ Replayer::Replayer(Replayer&&) noexcept = default;
 Replayer& Replayer::operator=(Replayer&&) noexcept = default;
 
 const std::vector<TrackingTarget>& Replayer::targets() const { return binding_->targets; }
+const std::vector<MarkerTarget>& Replayer::markers() const { return binding_->marker_targets; }
 const std::vector<std::string>& Replayer::notes() const { return binding_->notes; }
 const mjModel& Replayer::model() const { return *binding_->model; }
 

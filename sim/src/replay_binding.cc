@@ -169,6 +169,63 @@ void BindSites(ReplayBinding& b) {
   }
 }
 
+// Each marker of the model bound to its site and its captured marker; the ones that cannot be
+// compared are said in the notes, without naming files (a run in memory and a replay of its
+// folder say the same).
+void BindMarkers(ReplayBinding& b) {
+  const mjModel& m = *b.model;
+  const synth::WorldMarkers& captured = b.markers.captured;
+  if (captured.MarkerCount() == 0) return;
+  std::set<int> named;
+  for (const synth::SkeletonMarker& marker : b.markers.on_model) {
+    const int site = mj_name2id(&m, mjOBJ_SITE, marker.site.c_str());
+    if (site >= 0) named.insert(site);
+    const int index = captured.find(marker.label);
+    if (site < 0) {
+      b.notes.push_back("marker " + marker.label + ": the model has no site " + marker.site +
+                        ", not compared");
+      continue;
+    }
+    if (index < 0) {
+      b.notes.push_back("marker " + marker.label +
+                        ": not among the captured markers, not compared");
+      continue;
+    }
+    b.marker_targets.push_back(
+        {marker.label, marker.site, Name(m, mjOBJ_BODY, m.site_bodyid[site])});
+    b.marker_site.push_back(site);
+    b.marker_captured.push_back(index);
+  }
+  for (int site = 0; site < m.nsite; ++site) {
+    const std::string name = Name(m, mjOBJ_SITE, site);
+    if (name.rfind("marker_", 0) == 0 && !named.count(site)) {
+      b.notes.push_back("site " + name + ": no captured marker is said to be on it, not compared");
+    }
+  }
+}
+
+void CheckMarkerFrames(const ReplayBinding& b) {
+  const synth::WorldMarkers& captured = b.markers.captured;
+  if (captured.MarkerCount() == 0) return;
+  const synth::Trajectory& t = b.trajectory;
+  if (captured.FrameCount() != t.FrameCount()) {
+    throw InputError(b.files.trajectory + " has " + std::to_string(t.FrameCount()) +
+                     " frames but " + b.files.markers + " has " +
+                     std::to_string(captured.FrameCount()) + ": they must come from one capture");
+  }
+  const int n_frames = t.FrameCount();
+  if (n_frames >= 2 && captured.rate_hz > 0) {
+    // Both files write time = frame / rate, so their spans agree to rounding.
+    const double span = t.time_s.back() - t.time_s.front();
+    const double expected = (n_frames - 1) / captured.rate_hz;
+    if (std::abs(span - expected) > 1e-6 * (1.0 + span)) {
+      throw InputError(b.files.trajectory + " spans " + std::to_string(span) + " s but " +
+                       b.files.markers + " " + std::to_string(expected) +
+                       " s: they must come from one capture");
+    }
+  }
+}
+
 void CheckFrames(const ReplayBinding& b) {
   const synth::Trajectory& t = b.trajectory;
   if (t.FrameCount() == 0) throw InputError(b.files.trajectory + ": no frames");
@@ -212,9 +269,11 @@ synth::DualQuaterniond SiteInBody(const mjModel& model, int site) {
 
 void Bind(ReplayBinding& b) {
   CheckFrames(b);
+  CheckMarkerFrames(b);
   BindJoints(b);
   BindActuators(b);
   BindSites(b);
+  BindMarkers(b);
 }
 
 }  // namespace humsynth::sim::internal

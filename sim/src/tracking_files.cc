@@ -41,6 +41,34 @@ ordered_json TorquesJson(const std::vector<std::string>& hinges,
   return out;
 }
 
+ordered_json MarkerJson(const MarkerSummary& s) {
+  return {{"rms_m", s.rms_m}, {"max_m", s.max_m}, {"frames", s.frames}};
+}
+
+// Pooled, then per marker in the skeleton's order, then per segment in the order their first
+// marker comes.
+ordered_json MarkersJson(const ReplayRun& run) {
+  ordered_json j;
+  j["rms_m"] = run.marker_summary.rms_m;
+  j["p95_m"] = run.marker_summary.p95_m;
+  j["max_m"] = run.marker_summary.max_m;
+  j["frames"] = run.marker_summary.frames;
+  ordered_json per_marker = ordered_json::object();
+  ordered_json segments = ordered_json::object();
+  for (const MarkerTarget& m : run.markers) {
+    if (auto it = run.per_marker.find(m.label); it != run.per_marker.end()) {
+      per_marker[m.label] = MarkerJson(it->second);
+    }
+    if (auto it = run.marker_segments.find(m.segment);
+        it != run.marker_segments.end() && !segments.contains(m.segment)) {
+      segments[m.segment] = MarkerJson(it->second);
+    }
+  }
+  j["per_marker"] = per_marker;
+  j["segments"] = segments;
+  return j;
+}
+
 ordered_json RunJson(const ReplayRun& run) {
   std::vector<std::string> segments, ends, chains;
   for (const TrackingTarget& t : run.targets) (t.end ? ends : segments).push_back(t.name);
@@ -55,6 +83,7 @@ ordered_json RunJson(const ReplayRun& run) {
   j["segments"] = SummariesJson(run.segments, segments);
   j["ends"] = SummariesJson(run.ends, ends);
   j["chains"] = SummariesJson(run.chains, chains);
+  if (!run.markers.empty()) j["markers"] = MarkersJson(run);
   ordered_json torques;
   if (run.mode == ReplayMode::kDynamic) {
     torques["actuator"] = TorquesJson(run.hinges, run.actuator_torque);
@@ -83,9 +112,11 @@ std::string TrackingCsv(const std::vector<ReplayRun>& runs) {
   for (const TrackingTarget& t : targets) {
     for (const char* c : {"_pos_m", "_rot_rad", "_dq"}) out += "," + t.name + c;
   }
+  const bool markers = !runs.front().markers.empty();
+  if (markers) out += ",markers_rms_m";
   out += '\n';
   for (const ReplayRun& run : runs) {
-    if (run.targets.size() != targets.size()) {
+    if (run.targets.size() != targets.size() || run.markers.size() != runs.front().markers.size()) {
       throw std::invalid_argument("TrackingCsv: runs compare different sites");
     }
     const std::size_t n = targets.size();
@@ -98,6 +129,7 @@ std::string TrackingCsv(const std::vector<ReplayRun>& runs) {
         synth::AppendCsvCell(out, e.rotation_rad);
         synth::AppendCsvCell(out, e.dq);
       }
+      if (markers) synth::AppendCsvCell(out, run.MarkerRms(f));
       out += '\n';
     }
   }

@@ -38,12 +38,56 @@ struct Pool {
   }
 };
 
+// Accumulates one marker summary's distances.
+struct DistancePool {
+  std::vector<double> distances;
+
+  MarkerSummary Summary() {
+    MarkerSummary s;
+    s.frames = static_cast<int>(distances.size());
+    if (distances.empty()) return s;
+    double sum_squares = 0.0;
+    for (double d : distances) sum_squares += d * d;
+    s.rms_m = std::sqrt(sum_squares / distances.size());
+    // Nearest rank, as the segments' p95.
+    const std::size_t rank = static_cast<std::size_t>(std::ceil(0.95 * distances.size())) - 1;
+    std::nth_element(distances.begin(), distances.begin() + rank, distances.end());
+    s.p95_m = distances[rank];
+    s.max_m = *std::max_element(distances.begin(), distances.end());
+    return s;
+  }
+};
+
+void SummariseMarkers(ReplayRun& run) {
+  const std::size_t n = run.markers.size();
+  if (n == 0) return;
+  DistancePool all;
+  std::vector<DistancePool> markers(n);
+  std::map<std::string, DistancePool> segments;
+  for (const MarkerTarget& m : run.markers) segments[m.segment];  // also those never seen
+  for (std::size_t i = 0; i < run.marker_errors.size(); ++i) {
+    const double d = run.marker_errors[i];
+    if (std::isnan(d)) continue;
+    all.distances.push_back(d);
+    markers[i % n].distances.push_back(d);
+    segments[run.markers[i % n].segment].distances.push_back(d);
+  }
+  run.marker_summary = all.Summary();
+  for (std::size_t k = 0; k < n; ++k) run.per_marker[run.markers[k].label] = markers[k].Summary();
+  for (auto& [segment, pool] : segments) run.marker_segments[segment] = pool.Summary();
+}
+
 }  // namespace
 
 void ReadSitePoses(const ReplayBinding& b, const mjData& data, SitePoses& poses) {
   const mjModel& m = *b.model;
-  poses.resize(b.targets.size() + 1);
-  for (std::size_t k = 0; k < b.targets.size(); ++k) poses[k] = SitePose(m, data, b.target_site[k]);
+  const std::size_t targets = b.targets.size();
+  poses.resize(targets + b.marker_site.size() + 1);
+  for (std::size_t k = 0; k < targets; ++k) poses[k] = SitePose(m, data, b.target_site[k]);
+  for (std::size_t k = 0; k < b.marker_site.size(); ++k) {
+    const mjtNum* p = data.site_xpos + 3 * b.marker_site[k];
+    poses[targets + k] = synth::DualQuaterniond::FromTranslation(Eigen::Vector3d(p[0], p[1], p[2]));
+  }
   poses.back() = b.pelvis_site >= 0 ? SitePose(m, data, b.pelvis_site) : synth::DualQuaterniond();
 }
 
@@ -82,6 +126,21 @@ void MeasureFrame(const ReplayBinding& b, const SitePoses& poses, int frame, Roo
             ? synth::CompareDisplacements(sim_from_world * simulated, capture_from_world * captured)
             : synth::CompareDisplacements(simulated, captured));
   }
+  const synth::WorldMarkers& markers = b.markers.captured;
+  for (std::size_t k = 0; k < b.marker_site.size(); ++k) {
+    const int index = b.marker_captured[k];
+    if (!markers.Visible(frame, index) || (root == RootMode::kFixed && !pelvis_known)) {
+      run.marker_errors.push_back(nan);
+      continue;
+    }
+    const Eigen::Vector3d simulated = poses[b.targets.size() + k].translation();
+    const Eigen::Vector3d& captured = markers.position(frame, index);
+    run.marker_errors.push_back(root == RootMode::kFixed
+                                    ? (sim_from_world.transformPoint(simulated) -
+                                       capture_from_world.transformPoint(captured))
+                                          .norm()
+                                    : (simulated - captured).norm());
+  }
 }
 
 void Summarise(ReplayRun& run) {
@@ -107,6 +166,7 @@ void Summarise(ReplayRun& run) {
   for (std::size_t k = 0; k < n; ++k) {
     (run.targets[k].end ? run.ends : run.segments)[run.targets[k].name] = pools[k].Summary();
   }
+  SummariseMarkers(run);
 }
 
 std::vector<TorqueSummary> TorqueAccumulator::Summary() const {

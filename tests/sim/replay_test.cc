@@ -9,6 +9,7 @@
 #include <humsynth/synth/synthetic/performer.h>
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "mujoco_fixture.h"
@@ -399,6 +400,191 @@ TEST(ReplayDivergence, ANonFiniteControlIsADivergenceNotAnException) {
   EXPECT_EQ(run.ends.at("foot_l_end").frames, 0);
   EXPECT_THAT(run.notes.back(), HasSubstr("diverged"));
   TakeMujocoWarnings();
+}
+
+// Two markers on every segment of the true skeleton, labels the avatar must rename (a space, a
+// colon), and where the capture sees them: each carried from its reference position by its
+// segment's true motion, pose(f)·pose(reference)⁻¹ (the true frame sites are the true segment
+// frames at the reference, frame 0).
+ReplayMarkers TrueMarkers(const synth::Performer& p, synth::Skeleton& skeleton) {
+  skeleton.markers.clear();
+  std::vector<std::string> sites;
+  int k = 0;
+  for (const synth::SegmentDef& segment : skeleton.segments) {
+    for (const char* suffix : {" A", ":B"}) {
+      synth::SkeletonMarker m;
+      m.label = segment.name + suffix;
+      m.segment = segment.name;
+      ++k;
+      m.local =
+          Eigen::Vector3d(0.01 * (k % 5) - 0.02, 0.04 - 0.01 * (k % 7), 0.03 * (k % 3) - 0.03);
+      m.site = synth::MarkerSiteName(m.label, sites);
+      sites.push_back(m.site);
+      skeleton.markers.push_back(m);
+    }
+  }
+  ReplayMarkers markers;
+  markers.on_model = skeleton.markers;
+  synth::WorldMarkers& w = markers.captured;
+  w.rate_hz = p.true_segments.rate_hz;
+  for (const synth::SkeletonMarker& m : skeleton.markers) w.labels.push_back(m.label);
+  for (int f = 0; f < p.true_segments.frame_count; ++f) {
+    for (const synth::SkeletonMarker& m : skeleton.markers) {
+      const synth::SegmentTrack& track = *p.true_segments.find(m.segment);
+      const synth::DualQuaterniond moved = track.pose[f] * track.pose[0].conjugate();
+      w.positions.push_back(moved.transformPoint(skeleton.MarkerReference(m)));
+    }
+  }
+  return markers;
+}
+
+// The truth's markers ride on the truth's bodies: the avatar's marker sites reproduce the
+// captured markers to rounding in both root modes (as KinematicReplayOfTheTruthReproducesTheCapture
+// finds for the frame sites, a few 1e-15 m; 1e-9 m is far above that and far below the
+// millimetres a misplaced site or a wrong angle gives, MarkerErrorSeesAWrongAngle), and a marker
+// hidden in some frames is left out there.
+TEST_F(Replay, KinematicMarkerErrorOfTheTruthIsRounding) {
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kRom, 40);
+  synth::Skeleton skeleton = p.truth;
+  ReplayMarkers markers = TrueMarkers(p, skeleton);
+  const int hidden = markers.captured.find("hand_l A");
+  ASSERT_GE(hidden, 0);
+  for (int f = 5; f < 12; ++f) {
+    markers.captured.position(f, hidden).setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  const ModelPtr model = Avatar(skeleton);
+  const Replayer replayer(*model, p.truth_trajectory, p.true_segments, markers);
+  EXPECT_TRUE(replayer.notes().empty()) << replayer.notes().front();
+  ASSERT_EQ(replayer.markers().size(), 30u);
+  EXPECT_EQ(replayer.markers()[1].site, "marker_pelvis_B");
+  EXPECT_EQ(replayer.markers()[1].segment, "pelvis");
+  for (RootMode root : {RootMode::kDriven, RootMode::kFixed}) {
+    SCOPED_TRACE(RootModeName(root));
+    ReplayOptions options;
+    options.root = root;
+    const ReplayRun run = replayer.Run(ReplayMode::kKinematic, options);
+    ASSERT_EQ(run.markers.size(), 30u);
+    ASSERT_EQ(run.marker_errors.size(), 40u * 30u);
+    EXPECT_EQ(run.marker_summary.frames, 40 * 30 - 7);
+    EXPECT_LT(run.marker_summary.max_m, 1e-9);
+    EXPECT_EQ(run.per_marker.at("hand_l A").frames, 33);
+    EXPECT_EQ(run.per_marker.at("hand_l:B").frames, 40);
+    EXPECT_EQ(run.marker_segments.at("hand_l").frames, 73);
+    EXPECT_LT(run.MarkerRms(0), 1e-9);
+  }
+}
+
+TEST_F(Replay, MarkerErrorSeesAWrongAngle) {
+  // 0.05 rad at the left knee turns everything below it: the foot's markers, 0.35-0.5 m from the
+  // knee, by 0.05 times that, centimetres; the shank's, which TrueMarkers puts within 5 cm of the
+  // knee (its body's origin), by a millimetre or so. Above the knee and on the right leg nothing
+  // moves.
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 10);
+  synth::Skeleton skeleton = p.truth;
+  const ReplayMarkers markers = TrueMarkers(p, skeleton);
+  synth::Trajectory wrong = p.truth_trajectory;
+  const std::size_t knee =
+      std::find(wrong.hinges.begin(), wrong.hinges.end(), "knee_l_1") - wrong.hinges.begin();
+  ASSERT_LT(knee, wrong.hinges.size());
+  for (int f = 0; f < wrong.FrameCount(); ++f) wrong.angles[f * wrong.hinges.size() + knee] += 0.05;
+  const ModelPtr model = Avatar(skeleton);
+  for (RootMode root : {RootMode::kDriven, RootMode::kFixed}) {
+    SCOPED_TRACE(RootModeName(root));
+    ReplayOptions options;
+    options.root = root;
+    const ReplayRun run =
+        Replayer(*model, wrong, p.true_segments, markers).Run(ReplayMode::kKinematic, options);
+    EXPECT_GT(run.per_marker.at("foot_l A").rms_m, 0.01);
+    EXPECT_GT(run.marker_segments.at("foot_l").rms_m, 0.01);
+    EXPECT_GT(run.marker_segments.at("shank_l").rms_m, 1e-4);
+    EXPECT_LT(run.marker_segments.at("foot_r").max_m, 1e-9);
+    EXPECT_LT(run.marker_segments.at("thigh_l").max_m, 1e-9);  // above the knee
+    EXPECT_GT(run.marker_summary.rms_m, 1e-3);
+  }
+}
+
+TEST_F(Replay, MarkersTheModelOrTheCaptureLacksAreLeftOutWithANote) {
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 6);
+  synth::Skeleton skeleton = p.truth;
+  ReplayMarkers markers = TrueMarkers(p, skeleton);
+  const ModelPtr model = Avatar(skeleton);          // every marker has its site
+  markers.on_model[0].site = "marker_nowhere";      // a label whose site the model lacks
+  markers.captured.labels[1] = "pelvis (renamed)";  // a label the capture lacks
+  const Replayer replayer(*model, p.truth_trajectory, p.true_segments, markers);
+  EXPECT_EQ(replayer.markers().size(), 28u);
+  EXPECT_THAT(replayer.notes(),
+              ::testing::ElementsAre(
+                  "marker pelvis A: the model has no site marker_nowhere, not compared",
+                  "marker pelvis:B: not among the captured markers, not compared",
+                  "site marker_pelvis_A: no captured marker is said to be on it, not compared"));
+  // The sites stay; a replay given no markers compares none and says nothing of them.
+  const Replayer without(*model, p.truth_trajectory, p.true_segments);
+  EXPECT_TRUE(without.markers().empty());
+  EXPECT_TRUE(without.notes().empty());
+  const ReplayRun run = without.Run(ReplayMode::kKinematic, ReplayOptions{});
+  EXPECT_TRUE(run.markers.empty());
+  EXPECT_TRUE(std::isnan(run.MarkerRms(0)));
+  const nlohmann::json j = nlohmann::json::parse(TrackingJson({run}));
+  EXPECT_FALSE(j["kinematic"].contains("markers"));
+  EXPECT_THAT(TrackingCsv({run}), ::testing::Not(HasSubstr("markers_rms_m")));
+}
+
+TEST_F(Replay, CapturedMarkersOfAnotherLengthAreAnError) {
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 6);
+  synth::Skeleton skeleton = p.truth;
+  ReplayMarkers markers = TrueMarkers(p, skeleton);
+  markers.captured.positions.resize(5 * markers.captured.labels.size());
+  const ModelPtr model = Avatar(skeleton);
+  EXPECT_TRUE(ThrowsInputErrorWith(
+      [&] {
+        Replayer(*model, p.truth_trajectory, p.true_segments, markers,
+                 {"a.xml", "traj.csv", "seg.csv", "mk.csv"});
+      },
+      {"traj.csv has 6 frames but mk.csv has 5"}));
+}
+
+// Dynamic replay measures the markers between the steps around each frame, as the sites: of the
+// truth's walk they stay within the 10 mm that DynamicWalkFollowsWithinTenMillimetresOfKinematic
+// allows the chain ends (which are farther out than any marker), yet the physics shows (above
+// the kinematic replay's rounding).
+TEST_F(Replay, DynamicReplayMeasuresTheMarkersAndTheFilesHoldThem) {
+  const synth::Performer p = MakePerformer(synth::PerformerMotion::kWalk, 60);
+  synth::Skeleton skeleton = p.truth;
+  const ReplayMarkers markers = TrueMarkers(p, skeleton);
+  const ModelPtr model = Avatar(skeleton);
+  const Replayer replayer(*model, p.truth_trajectory, p.true_segments, markers);
+  ReplayOptions options;
+  const std::vector<ReplayRun> runs = {replayer.Run(ReplayMode::kKinematic, options),
+                                       replayer.Run(ReplayMode::kDynamic, options)};
+  const ReplayRun& dynamic = runs[1];
+  ASSERT_FALSE(dynamic.divergence.diverged);
+  ASSERT_EQ(dynamic.marker_errors.size(), 60u * 30u);
+  EXPECT_EQ(dynamic.marker_summary.frames, 60 * 30);
+  EXPECT_LT(dynamic.marker_summary.rms_m, 0.010);
+  EXPECT_GT(dynamic.marker_summary.rms_m, 1e-6);
+
+  const nlohmann::json j = nlohmann::json::parse(TrackingJson(runs));
+  for (const char* mode : {"kinematic", "dynamic"}) {
+    SCOPED_TRACE(mode);
+    const nlohmann::json& m = j.at(mode).at("markers");
+    for (const char* key : {"rms_m", "p95_m", "max_m", "frames"}) {
+      EXPECT_TRUE(m.at(key).is_number()) << key;
+    }
+    EXPECT_EQ(m.at("per_marker").size(), 30u);
+    EXPECT_EQ(m.at("per_marker").at("foot_r:B").at("frames"), 60);
+    EXPECT_TRUE(m.at("per_marker").at("foot_r:B").at("rms_m").is_number());
+    EXPECT_TRUE(m.at("per_marker").at("foot_r:B").at("max_m").is_number());
+    EXPECT_EQ(m.at("segments").size(), 15u);
+    EXPECT_TRUE(m.at("segments").at("head").at("rms_m").is_number());
+  }
+  EXPECT_EQ(j["dynamic"]["markers"]["rms_m"], dynamic.marker_summary.rms_m);
+  // tracking.csv: the frame's rms over its markers, last on every row.
+  const std::string csv = TrackingCsv(runs);
+  EXPECT_THAT(csv.substr(0, csv.find('\n')), ::testing::EndsWith(",foot_r_end_dq,markers_rms_m"));
+  const std::size_t row = csv.find("\ndynamic,7,");
+  ASSERT_NE(row, std::string::npos);
+  const std::string line = csv.substr(row + 1, csv.find('\n', row + 1) - row - 1);
+  EXPECT_EQ(std::stod(line.substr(line.rfind(',') + 1)), dynamic.MarkerRms(7));
 }
 
 TEST_F(Replay, BadOptionsAreInputErrors) {

@@ -43,6 +43,12 @@ struct ReplayBinding {
   std::vector<int> target_site;
   std::vector<const synth::SegmentTrack*> target_track;
   const synth::SegmentTrack* pelvis_track = nullptr;  // null when the pelvis is never tracked
+
+  ReplayMarkers markers;
+  std::vector<MarkerTarget> marker_targets;
+  std::vector<int> marker_site;      // per marker target, the model's site
+  std::vector<int> marker_captured;  // per marker target, its index in markers.captured
+
   std::vector<std::string> notes;
 
   mutable std::mutex references_mutex;  // Run() is const and may be called from several threads

@@ -11,8 +11,9 @@
 
 namespace humsynth::sim::internal {
 
-/// The world poses a run compares: one per target, then the pelvis frame's (identity when the
-/// model has none), read after mj_kinematics.
+/// The world poses a run compares: one per target, then one per marker (its site's position, no
+/// rotation), then the pelvis frame's (identity when the model has none), read after
+/// mj_kinematics.
 using SitePoses = std::vector<synth::DualQuaterniond>;
 void ReadSitePoses(const ReplayBinding& binding, const mjData& data, SitePoses& poses);
 
@@ -22,13 +23,15 @@ void ReadSitePoses(const ReplayBinding& binding, const mjData& data, SitePoses& 
 void InterpolatePoses(const SitePoses& before, const SitePoses& after, double alpha,
                       SitePoses& poses);
 
-/// Appends one frame's errors (one per target) to `run.errors`: the simulated `poses` against
-/// capture frame `frame`, in the world (driven) or the pelvis segment frame (fixed). NaN where
-/// the capture does not track the target's segment, or (fixed) the pelvis, in that frame.
+/// Appends one frame's errors to `run.errors` (one per target) and `run.marker_errors` (one per
+/// marker): the simulated `poses` against capture frame `frame`, in the world (driven) or the
+/// pelvis segment frame (fixed). NaN where the capture does not track the target's segment or
+/// see the marker, or (fixed) does not track the pelvis, in that frame.
 void MeasureFrame(const ReplayBinding& binding, const SitePoses& poses, int frame, RootMode root,
                   ReplayRun& run);
 
-/// Fills run.segments, run.ends and run.chains from run.errors.
+/// Fills run.segments, run.ends and run.chains from run.errors, and run.marker_summary,
+/// per_marker and marker_segments from run.marker_errors.
 void Summarise(ReplayRun& run);
 
 /// Running peak and RMS of each hinge's generalized force.

@@ -13,11 +13,18 @@
 /// captured, is compared in the pelvis segment frame; with it `driven` the pelvis pose and velocity
 /// are set from the captured root before every step (identical across MuJoCo versions, unlike a
 /// mocap weld) and poses are compared in the world.
+///
+/// Markers: given the captured markers (ReplayMarkers), each `marker_*` site of the avatar is
+/// compared with the captured marker it carries, frame by frame: the distance between the site's
+/// world position and the marker's, in the same frame as the poses (the world, or the pelvis
+/// segment frame with the root fixed): the marker error of docs/file-formats.md.
 
 #include <humsynth/sim/mujoco_model.h>
 #include <humsynth/synth/math/error_metric.h>
 #include <humsynth/synth/model/segment_frames.h>
+#include <humsynth/synth/model/skeleton.h>
 #include <humsynth/synth/model/trajectory.h>
+#include <humsynth/synth/model/world_markers.h>
 
 #include <functional>
 #include <map>
@@ -118,6 +125,24 @@ struct TrackingTarget {
   synth::DualQuaterniond offset;
 };
 
+/// A marker of the model compared with the captured marker of the same label: the site's world
+/// position (site_xpos) against the capture's, in the world (driven) or the pelvis segment frame
+/// (fixed), as the segment targets are compared.
+struct MarkerTarget {
+  std::string label;    ///< the captured marker's label (the key of tracking.json's per_marker)
+  std::string site;     ///< the avatar's site, `marker_<label>` made a valid name
+  std::string segment;  ///< the body the site rides on
+};
+
+/// Distances between the model's markers and the captured ones over the samples where the
+/// capture saw the marker: rms, 95th percentile (nearest rank) and maximum.
+struct MarkerSummary {
+  int frames = 0;  ///< samples compared
+  double rms_m = 0.0;
+  double p95_m = 0.0;
+  double max_m = 0.0;
+};
+
 /// One mode's replay.
 struct ReplayRun {
   ReplayMode mode = ReplayMode::kKinematic;
@@ -140,6 +165,17 @@ struct ReplayRun {
   DivergenceReport divergence;
   int steps = 0;                   ///< mj_step calls (dynamic) or poses set (kinematic)
   std::vector<std::string> notes;  ///< plain words: sites left out, root gaps bridged, …
+  /// The markers compared, in the skeleton's order; empty when the replay was given none.
+  std::vector<MarkerTarget> markers;
+  /// Frame-major, marker_errors[frame * markers.size() + k]: the distance, metres; NaN where the
+  /// capture did not see the marker (or, fixed, the pelvis) in that frame.
+  std::vector<double> marker_errors;
+  MarkerSummary marker_summary;                          ///< every sample of every marker pooled
+  std::map<std::string, MarkerSummary> per_marker;       ///< by label
+  std::map<std::string, MarkerSummary> marker_segments;  ///< by segment, its markers pooled
+
+  /// The rms distance over the markers compared in `frame`; NaN when none was.
+  double MarkerRms(std::size_t frame) const;
 };
 
 /// The chains of docs/file-formats.md and what each pools: `head` (head, head_end), `arm_l`
@@ -147,12 +183,20 @@ struct ReplayRun {
 /// foot_l_end), `leg_r`. A chain's summary pools every sample of its targets.
 const std::map<std::string, std::vector<std::string>>& TrackingChains();
 
-/// The files a replay's model, trajectory and segment frames came from (or are written to), named
-/// in its messages; the replay itself reads no file.
+/// The files a replay's model, trajectory, segment frames and markers came from (or are written
+/// to), named in its messages; the replay itself reads no file.
 struct ReplayFileNames {
   std::string model = "avatar.xml";
   std::string trajectory = "trajectory.csv";
   std::string segments = "segments.csv";
+  std::string markers = "markers.csv";
+};
+
+/// The captured markers a replay compares the model's marker sites with, and which site carries
+/// which label (the skeleton's markers: skeleton.json's `markers`).
+struct ReplayMarkers {
+  synth::WorldMarkers captured;  ///< the capture's frames, in the world; NaN where missing
+  std::vector<synth::SkeletonMarker> on_model;
 };
 
 /// A model bound to a trajectory and the captured segment frames, ready to replay in either mode.
@@ -168,6 +212,14 @@ class Replayer {
   /// (named by frame and column: MuJoCo would silently zero every control). `model` is copied.
   Replayer(const mjModel& model, synth::Trajectory trajectory, synth::SegmentFrames segments,
            ReplayFileNames files = {});
+  /// As above, comparing the model's markers too: each of markers.on_model is bound to its
+  /// captured marker by label and to the model's site by name; one whose label the capture lacks
+  /// or whose site the model lacks, and a `marker_*` site of the model that none names, is left
+  /// out with a note. No markers (an empty markers.captured) replays as the constructor above.
+  /// Throws InputError, besides, for captured markers whose frame count or time span differ from
+  /// the trajectory's.
+  Replayer(const mjModel& model, synth::Trajectory trajectory, synth::SegmentFrames segments,
+           ReplayMarkers markers, ReplayFileNames files = {});
 
   /// Replays every frame of the trajectory; a divergence is reported in the run's `divergence`.
   /// Throws InputError for invalid options or (driven) a root unknown in every frame; MujocoError
@@ -181,6 +233,8 @@ class Replayer {
   /// Segments then chain ends, each with its captured track; sites absent from the model or
   /// segments never tracked are left out (see notes()).
   const std::vector<TrackingTarget>& targets() const;
+  /// The markers bound (see the constructor), in markers.on_model's order.
+  const std::vector<MarkerTarget>& markers() const;
   /// Plain words about what the binding left out.
   const std::vector<std::string>& notes() const;
   const mjModel& model() const;
@@ -190,13 +244,16 @@ class Replayer {
 };
 
 /// tracking.csv: `mode,frame,time` then `<target>_pos_m,<target>_rot_rad,<target>_dq` for every
-/// target, one row per compared frame of each run, empty cells where the capture did not track
-/// the target. All runs must have the same targets.
+/// target, and, when markers were compared, `markers_rms_m` (ReplayRun::MarkerRms), one row per
+/// compared frame of each run, empty cells where the capture did not track the target (or saw
+/// no marker). All runs must have the same targets and markers.
 std::string TrackingCsv(const std::vector<ReplayRun>& runs);
 /// tracking.json (`humsynth.tracking/1`): one object per run keyed by its mode, each with `root`,
 /// `gravity`, `timestep`, `segments`, `ends`, `chains` (name → pos_rms_m, pos_p95_m, pos_max_m,
 /// rot_rms_rad, rot_max_rad, dq_rms, frames), `torques` (`inverse` and, dynamic, `actuator`:
-/// hinge → peak_nm, rms_nm), `divergence` (diverged, time, reason, warnings, messages) and `notes`.
+/// hinge → peak_nm, rms_nm), `divergence` (diverged, time, reason, warnings, messages) and `notes`;
+/// when markers were compared, `markers`: rms_m, p95_m, max_m and frames pooled over every sample,
+/// `per_marker` (label → rms_m, max_m, frames) and `segments` (segment → rms_m, max_m, frames).
 std::string TrackingJson(const std::vector<ReplayRun>& runs);
 /// Both files into `dir`, each written atomically.
 void WriteTrackingFiles(const std::string& dir, const std::vector<ReplayRun>& runs);
