@@ -180,7 +180,8 @@ void AddReplay(CLI::App& app, ReplayCommand& c) {
       "replay DIR's trajectory on its avatar in MuJoCo and measure how closely it follows the "
       "capture (tracking.csv, tracking.json)");
   replay_cmd
-      ->add_option("dir", replay.dir, "a folder with avatar.xml, trajectory.csv, segments.csv")
+      ->add_option("dir", replay.dir,
+                   "a folder with avatar.xml, trajectory.csv, segments.csv (and markers.csv)")
       ->required();
   humsynth::app::AddReplayOptions(*replay_cmd, replay);
 }
@@ -206,10 +207,10 @@ void AddRun(CLI::App& app, RunCommand& c) {
   humsynth::app::AddSynthOptions(*run_cmd, run.synth, c.line);
   humsynth::app::AddReplayOptions(*run_cmd, run.replay);
   run_cmd->footer(
-      "writes skeleton.json, trajectory.csv, segments.csv, avatar.xml, scene.xml, tracking.csv, "
-      "tracking.json, run.json, run.log and report.html into the output folder, then prints a "
-      "summary per chain. Open report.html in a browser; mujoco-simulate DIR/scene.xml shows the "
-      "avatar.\n" +
+      "writes skeleton.json, trajectory.csv, segments.csv, markers.csv, avatar.xml, scene.xml, "
+      "tracking.csv, tracking.json, run.json, run.log and report.html into the output folder, "
+      "then prints a summary per chain. Open report.html in a browser; mujoco-simulate "
+      "DIR/scene.xml shows the avatar.\n" +
       std::string(kExitCodes));
 }
 

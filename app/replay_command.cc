@@ -2,10 +2,13 @@
 
 #include <humsynth/sim/replay.h>
 #include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/io/markers_csv.h>
 #include <humsynth/synth/io/segments_csv.h>
+#include <humsynth/synth/io/skeleton_json.h>
 #include <humsynth/synth/io/trajectory_csv.h>
 #include <humsynth/synth/model/trajectory.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -35,6 +38,12 @@ void PrintRun(const sim::ReplayRun& run, double seconds, std::ostream& out) {
   };
   for (const auto& [name, summary] : run.chains) row(name, summary);
   for (const auto& [name, summary] : run.ends) row(name, summary);
+  if (!run.markers.empty()) {
+    const sim::MarkerSummary& m = run.marker_summary;
+    std::snprintf(line, sizeof line, "  %-12s %10.3f %10.3f %10.3f %10s %8d\n", "markers",
+                  1e3 * m.rms_m, 1e3 * m.p95_m, 1e3 * m.max_m, "", m.frames);
+    out << line;
+  }
 }
 
 // What the replay is asked to do, from the command's words.
@@ -88,10 +97,12 @@ std::vector<std::string> ReplayMessages(const sim::ReplayRun& run) {
 std::vector<sim::ReplayRun> ReplayInMemory(const ReplayCommandOptions& options,
                                            const mjModel& model, synth::Trajectory trajectory,
                                            synth::SegmentFrames segments,
+                                           sim::ReplayMarkers markers,
                                            const sim::ReplayFileNames& files, std::ostream& out,
                                            std::ostream& log) {
   ReplayPlan plan = Plan(options);
-  const sim::Replayer replayer(model, std::move(trajectory), std::move(segments), files);
+  const sim::Replayer replayer(model, std::move(trajectory), std::move(segments),
+                               std::move(markers), files);
   std::vector<sim::ReplayRun> runs;
   for (sim::ReplayMode mode : plan.modes) {
     std::ostream& progress = options.progress_out ? *options.progress_out : log;
@@ -122,7 +133,34 @@ sim::ReplayFileNames RunFolderFiles(const std::filesystem::path& dir,
   files.model = (dir / model_file).string();
   files.trajectory = (dir / "trajectory.csv").string();
   files.segments = (dir / "segments.csv").string();
+  files.markers = (dir / "markers.csv").string();
   return files;
+}
+
+sim::ReplayMarkers ReadFolderMarkers(const std::filesystem::path& dir) {
+  sim::ReplayMarkers markers;
+  const std::filesystem::path csv = dir / "markers.csv";
+  if (!std::filesystem::exists(csv)) return markers;
+  markers.captured = synth::ReadMarkersCsv(csv.string());
+  const std::filesystem::path skeleton = dir / "skeleton.json";
+  std::vector<synth::SkeletonMarker> named;
+  if (std::filesystem::exists(skeleton)) named = synth::ReadSkeleton(skeleton.string()).markers;
+  // The file names each marker by its site; the skeleton says whose label that is.
+  for (std::string& name : markers.captured.labels) {
+    const auto it = std::find_if(named.begin(), named.end(), [&](const synth::SkeletonMarker& m) {
+      return synth::MarkerColumnName(m) == name;
+    });
+    synth::SkeletonMarker marker;
+    if (it != named.end()) {
+      marker = *it;
+    } else {
+      marker.label = name;
+      marker.site = "marker_" + name;
+    }
+    name = marker.label;
+    markers.on_model.push_back(std::move(marker));
+  }
+  return markers;
 }
 
 std::vector<sim::ReplayRun> ReplayDir(const ReplayCommandOptions& options, std::ostream& out,
@@ -132,8 +170,9 @@ std::vector<sim::ReplayRun> ReplayDir(const ReplayCommandOptions& options, std::
   const sim::ModelPtr model = sim::LoadModelFromFile(files.model);
   for (const std::string& warning : sim::TakeMujocoWarnings()) log << "MuJoCo: " << warning << "\n";
   synth::SegmentFrames segments = synth::ReadSegmentFramesCsv(files.segments);
+  sim::ReplayMarkers markers = ReadFolderMarkers(options.dir);
   return ReplayInMemory(options, *model, synth::ReadTrajectory(files.trajectory),
-                        std::move(segments), files, out, log);
+                        std::move(segments), std::move(markers), files, out, log);
 }
 
 void ThrowIfDiverged(const std::vector<sim::ReplayRun>& runs) {

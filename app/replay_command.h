@@ -12,8 +12,8 @@
 namespace humsynth::app {
 
 struct ReplayCommandOptions {
-  /// ReplayDir reads avatar.xml, trajectory.csv and segments.csv from it; every replay writes
-  /// tracking.csv and tracking.json into it.
+  /// ReplayDir reads avatar.xml, trajectory.csv, segments.csv and markers.csv from it; every
+  /// replay writes tracking.csv and tracking.json into it.
   std::string dir;
   std::string root = "driven";           ///< fixed or driven
   std::string mode = "both";             ///< kinematic, dynamic or both
@@ -27,8 +27,9 @@ struct ReplayCommandOptions {
   std::ostream* progress_out = nullptr;
 };
 
-/// The replay of `humsynth replay` and `humsynth run` on what is in memory: binds `trajectory`
-/// and the captured `segments` to `model` (sim::Replayer), replays in the modes of `options`,
+/// The replay of `humsynth replay` and `humsynth run` on what is in memory: binds `trajectory`,
+/// the captured `segments` and `markers` (none: an empty markers.captured) to `model`
+/// (sim::Replayer), replays in the modes of `options`,
 /// writes options.dir/tracking.csv and tracking.json, prints a table per run to `out` and each
 /// run's ReplayMessages to `log`, and returns the runs (a diverged run included, its divergence
 /// said in it, so a caller can still report on it). `files` name the inputs in messages. Throws
@@ -36,17 +37,26 @@ struct ReplayCommandOptions {
 std::vector<sim::ReplayRun> ReplayInMemory(const ReplayCommandOptions& options,
                                            const mjModel& model, synth::Trajectory trajectory,
                                            synth::SegmentFrames segments,
+                                           sim::ReplayMarkers markers,
                                            const sim::ReplayFileNames& files, std::ostream& out,
                                            std::ostream& log);
 
 /// The files of a run folder `dir` that a replay is made of: the model (`model_file`, avatar.xml
-/// or scene.xml), trajectory.csv and segments.csv, as messages name them.
+/// or scene.xml), trajectory.csv, segments.csv and markers.csv, as messages name them.
 sim::ReplayFileNames RunFolderFiles(const std::filesystem::path& dir,
                                     const std::string& model_file = "avatar.xml");
 
+/// The captured markers of run folder `dir` for a replay: markers.csv, each column bound to the
+/// skeleton.json marker whose site it names (`<name>` of `marker_<name>`), so the labels are the
+/// capture's; a column no skeleton marker names keeps its name as label and `marker_<name>` as
+/// site. None (an empty `captured`) when the folder has no markers.csv, as folders written before
+/// markers were fitted. Throws InputError for a malformed markers.csv or skeleton.json.
+sim::ReplayMarkers ReadFolderMarkers(const std::filesystem::path& dir);
+
 /// The work of `humsynth replay DIR` without its verdict: reads DIR's avatar.xml (MuJoCo's
-/// warnings about it go to `log` as "MuJoCo: …"), trajectory.csv and segments.csv, and replays
-/// them with ReplayInMemory. Throws InputError for bad options or files.
+/// warnings about it go to `log` as "MuJoCo: …"), trajectory.csv, segments.csv and the markers
+/// (ReadFolderMarkers), and replays them with ReplayInMemory. Throws InputError for bad options
+/// or files.
 std::vector<sim::ReplayRun> ReplayDir(const ReplayCommandOptions& options, std::ostream& out,
                                       std::ostream& log);
 
@@ -58,9 +68,9 @@ std::vector<std::string> ReplayMessages(const sim::ReplayRun& run);
 void ThrowIfDiverged(const std::vector<sim::ReplayRun>& runs);
 
 /// `humsynth replay DIR`: replays DIR's trajectory on DIR's avatar in MuJoCo, writes
-/// DIR/tracking.csv and DIR/tracking.json, prints a per-chain table to `out` and notes, MuJoCo's
-/// warnings and any divergence to `log`. Throws InputError for bad options or files, and
-/// std::runtime_error after writing the files when a replay diverged.
+/// DIR/tracking.csv and DIR/tracking.json, prints a per-chain table (and the marker error) to
+/// `out` and notes, MuJoCo's warnings and any divergence to `log`. Throws InputError for bad
+/// options or files, and std::runtime_error after writing the files when a replay diverged.
 void RunReplay(const ReplayCommandOptions& options, std::ostream& out, std::ostream& log);
 
 }  // namespace humsynth::app

@@ -141,9 +141,9 @@ RunSummary RunIntoFolder(const RunOptions& options, const fs::path& folder, std:
     replay.progress_out = &err;
     progress.Stage(2, "replaying on the avatar in MuJoCo (" + replay.mode + ")");
     const Avatar avatar = CompileAvatar(folder, synthesized, log);
-    const std::vector<sim::ReplayRun> runs =
-        ReplayInMemory(replay, *avatar.model, synthesized.result.trajectory, synthesized.frames,
-                       avatar.files, log, log);
+    const std::vector<sim::ReplayRun> runs = ReplayInMemory(
+        replay, *avatar.model, synthesized.result.trajectory, synthesized.frames,
+        {synthesized.frames.markers, synthesized.result.skeleton.markers}, avatar.files, log, log);
 
     progress.Stage(3, "drawing the avatar at a few moments (offscreen)");
     Pictures pictures = Draw(folder, synthesized, log);

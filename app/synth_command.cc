@@ -4,6 +4,7 @@
 #include <humsynth/synth/analysis/topology_comparison.h>
 #include <humsynth/synth/base/atomic_file.h>
 #include <humsynth/synth/capture/capture_reader.h>
+#include <humsynth/synth/io/markers_csv.h>
 #include <humsynth/synth/io/segments_csv.h>
 #include <humsynth/synth/io/skeleton_json.h>
 #include <humsynth/synth/io/topology_file.h>
@@ -104,6 +105,11 @@ SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& 
   synth::WriteSkeleton((dir / "skeleton.json").string(), result.skeleton);
   synth::WriteTrajectory((dir / "trajectory.csv").string(), result.trajectory);
   synth::WriteSegmentFrames((dir / "segments.csv").string(), frames);
+  // The captured markers the replay's marker error compares with, for `replay DIR`.
+  const bool markers = !result.skeleton.markers.empty();
+  if (markers) {
+    synth::WriteMarkersCsv((dir / "markers.csv").string(), frames.markers, result.skeleton.markers);
+  }
   run.avatar_mjcf = mjcf_export::AvatarToMjcf(result.skeleton, options.avatar);
   synth::WriteFileAtomically((dir / "avatar.xml").string(), run.avatar_mjcf);
   run.scene_mjcf = mjcf_export::SceneMjcf("avatar.xml");
@@ -125,9 +131,10 @@ SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& 
   }
   std::snprintf(line, sizeof line,
                 "%d joints, %d hinges, %d frames in %.3f s; wrote "
-                "%s/{skeleton.json,trajectory.csv,segments.csv,avatar.xml,scene.xml}\n",
+                "%s/{skeleton.json,trajectory.csv,segments.csv,%savatar.xml,scene.xml}\n",
                 static_cast<int>(result.skeleton.joints.size()), result.skeleton.Dof(),
-                frames.frame_count, result.seconds, options.output.c_str());
+                frames.frame_count, result.seconds, options.output.c_str(),
+                markers ? "markers.csv," : "");
   out << line;
   LogObservability(result.skeleton, log);
 

@@ -63,8 +63,9 @@ struct SynthRun {
   std::string scene_mjcf;   ///< the text of scene.xml, which includes avatar.xml
 };
 
-/// `humsynth synth`: writes skeleton.json, trajectory.csv, segments.csv, avatar.xml (the MJCF
-/// avatar) and scene.xml (the avatar on a floor, for `mujoco-simulate`) into the output folder
+/// `humsynth synth`: writes skeleton.json, trajectory.csv, segments.csv, markers.csv (when the
+/// skeleton carries markers), avatar.xml (the MJCF avatar) and scene.xml (the avatar on a floor,
+/// for `mujoco-simulate`) into the output folder
 /// and prints a per-joint summary to `out`; notes, each joint's uncertainty and what its motion
 /// could not determine to `log`. With `compare_topologies` also topologies.json and its table.
 SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log);

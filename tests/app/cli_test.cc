@@ -7,6 +7,8 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "app/cli_support.h"
@@ -197,6 +199,66 @@ TEST(Cli, ReplayWithoutItsFilesOrWithBadOptionsExitsWithTwo) {
   ExpectBadInput("replay " + dir + " --root floating", "--root");
   ExpectBadInput("replay " + dir + " --timestep -0.001", "--timestep");
   ExpectBadInput("replay " + dir + " --max-feed-forward 0", "--max-feed-forward");
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+// `text` with the first `from` after `after` replaced by `to`.
+std::string ReplacedAfter(std::string text, const std::string& after, const std::string& from,
+                          const std::string& to) {
+  const std::size_t at = text.find(from, text.find(after));
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST(Cli, ReplayReadsTheMarkersAndBadOnesExitWithTwoNamingThePlace) {
+  const std::string dir = TempDir("replay_markers");
+  ASSERT_EQ(RunHumsynth("generate --frames 20 -o " + dir + "/in").status, 0);
+  const CommandResult synth = RunHumsynth("synth " + dir + "/in/capture.c3d -o " + dir + "/out");
+  ASSERT_EQ(synth.status, 0) << synth.output;
+  EXPECT_THAT(synth.output, HasSubstr("segments.csv,markers.csv,avatar.xml"));
+  const std::string markers = dir + "/out/markers.csv";
+  const std::string skeleton = dir + "/out/skeleton.json";
+  const std::string good_markers = ReadText(markers);
+  const std::string good_skeleton = ReadText(skeleton);
+  ASSERT_THAT(good_markers, ::testing::StartsWith("time,"));
+
+  const CommandResult replay = RunHumsynth("replay " + dir + "/out --mode kinematic");
+  ASSERT_EQ(replay.status, 0) << replay.output;
+  EXPECT_THAT(replay.output, HasSubstr("  markers "));
+  EXPECT_THAT(ReadText(dir + "/out/tracking.json"), HasSubstr("\"per_marker\": {"));
+  EXPECT_THAT(ReadText(dir + "/out/tracking.csv"), HasSubstr(",markers_rms_m\n"));
+
+  // The second row's first coordinate (line 3, column 2) is not a number.
+  WriteText(markers, ReplacedAfter(good_markers, "\n0.0083", ",", ",x"));
+  ExpectBadInput("replay " + dir + "/out --mode kinematic", markers + ": line 3, column 2 (");
+  WriteText(markers, ReplacedAfter(good_markers, "", "time,", "t,"));
+  ExpectBadInput("replay " + dir + "/out --mode kinematic", markers + ": line 1, column 1");
+  WriteText(markers, good_markers + "1,2\n");
+  ExpectBadInput("replay " + dir + "/out --mode kinematic", markers + ": line 22: expected ");
+  WriteText(markers, good_markers);
+  WriteText(skeleton, ReplacedAfter(good_skeleton, "\"markers\"", "\"site\": \"marker_",
+                                    "\"site\": \"mark_"));
+  ExpectBadInput("replay " + dir + "/out --mode kinematic", skeleton + ": markers[\"");
+  WriteText(skeleton,
+            ReplacedAfter(good_skeleton, "\"markers\"", "\"local\": [", "\"local\": [\"x\", "));
+  ExpectBadInput("replay " + dir + "/out --mode kinematic", "].local");
+
+  // A folder without markers.csv (written before markers were fitted) replays as before.
+  WriteText(skeleton, good_skeleton);
+  ASSERT_EQ(std::remove(markers.c_str()), 0);
+  const CommandResult old = RunHumsynth("replay " + dir + "/out --mode kinematic");
+  ASSERT_EQ(old.status, 0) << old.output;
+  EXPECT_THAT(old.output, ::testing::Not(HasSubstr("  markers ")));
+  EXPECT_THAT(ReadText(dir + "/out/tracking.json"), ::testing::Not(HasSubstr("\"markers\"")));
 }
 
 TEST(Cli, RenderIsHiddenAndSaysWhatIsMissing) {
