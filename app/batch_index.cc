@@ -30,6 +30,8 @@ std::vector<std::string> Cells(const BatchRow& row, int decimals) {
           s ? Fixed(1e3 * all.kinematic_pos_rms_m, decimals, "") : "",
           s ? Fixed(1e3 * all.dynamic_pos_rms_m, decimals, "") : "",
           s ? Fixed(kDeg * all.dynamic_rot_rms_rad, decimals, "") : "",
+          s ? Fixed(1e3 * row.summary.kinematic_marker_rms_m, decimals, "") : "",
+          s ? Fixed(1e3 * row.summary.dynamic_marker_rms_m, decimals, "") : "",
           s ? Fixed(row.summary.seconds, decimals > 1 ? 2 : 1, "") : "",
           s ? row.capture.name + "/report.html" : ""};
 }
@@ -53,7 +55,8 @@ std::string BatchStatusName(BatchStatus status) {
 std::string BatchSummaryCsv(const std::vector<BatchRow>& rows) {
   std::string csv =
       "capture,name,status,reason,joint_pos_rms_mm,joint_rot_rms_deg,kinematic_pos_rms_mm,"
-      "dynamic_pos_rms_mm,dynamic_rot_rms_deg,seconds,report\n";
+      "dynamic_pos_rms_mm,dynamic_rot_rms_deg,kinematic_marker_rms_mm,dynamic_marker_rms_mm,"
+      "seconds,report\n";
   for (const BatchRow& row : rows) {
     const std::vector<std::string> cells = Cells(row, 3);
     for (std::size_t c = 0; c < cells.size(); ++c) csv += (c ? "," : "") + Quoted(cells[c]);
@@ -75,8 +78,9 @@ std::string BatchIndexHtml(const std::vector<BatchRow>& rows, const std::string&
   page.AddParagraph(std::to_string(rows.size()) + " captures: " + std::to_string(ok) +
                     " with a report, " + std::to_string(failed) + " failed, " +
                     std::to_string(pending) +
-                    " pending. Errors: the worst joint's rms fit error, and the replay's tracking "
-                    "error pooled over the chains (rms). Each name links to its report.");
+                    " pending. Errors: the worst joint's rms fit error, the replay's tracking "
+                    "error pooled over the chains (rms), and the rms distance of the model's "
+                    "markers from the captured ones. Each name links to its report.");
   std::vector<std::vector<std::string>> table;
   std::vector<std::string> links;
   for (const BatchRow& row : rows) {
@@ -87,7 +91,7 @@ std::string BatchIndexHtml(const std::vector<BatchRow>& rows, const std::string&
     table.push_back(cells);
   }
   page.AddTable({"name", "status", "reason", "joint pos mm", "joint rot °", "kinematic mm",
-                 "dynamic mm", "dynamic °", "seconds"},
+                 "dynamic mm", "dynamic °", "kinematic marker mm", "dynamic marker mm", "seconds"},
                 table, links, 0);
   return page.Render();
 }

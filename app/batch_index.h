@@ -27,8 +27,9 @@ struct BatchRow {
 };
 
 /// summary.csv: `capture,name,status,reason,joint_pos_rms_mm,joint_rot_rms_deg,
-/// kinematic_pos_rms_mm,dynamic_pos_rms_mm,dynamic_rot_rms_deg,seconds,report` (overall values:
-/// the worst joint, tracking pooled over chains; empty where not measured), quoted as RFC 4180.
+/// kinematic_pos_rms_mm,dynamic_pos_rms_mm,dynamic_rot_rms_deg,kinematic_marker_rms_mm,
+/// dynamic_marker_rms_mm,seconds,report` (overall values: the worst joint, tracking pooled over
+/// chains, marker error pooled over markers; empty where not measured), quoted as RFC 4180.
 std::string BatchSummaryCsv(const std::vector<BatchRow>& rows);
 
 /// index.html: the same table, each complete capture linked to its report.html.

@@ -38,6 +38,49 @@ void AddFacts(const RunReportInput& in, report::HtmlPage& page) {
   page.AddTable({"fact", "value"}, rows);
 }
 
+// The marker error of each replay that compared markers: all of them pooled, then per segment.
+void AddMarkerSummary(const RunReportInput& in, report::HtmlPage& page) {
+  std::vector<const sim::ReplayRun*> runs;
+  for (const sim::ReplayRun& run : *in.runs) {
+    if (!run.markers.empty()) runs.push_back(&run);
+  }
+  if (runs.empty()) return;
+  page.AddHeading("Marker error", 3);
+  page.AddParagraph(
+      "The distance between each marker on the avatar (its site, fixed on its segment's body) and "
+      "the captured marker, over the frames in which the capture saw it, rms and max, mm: all "
+      "markers pooled, then each segment's.");
+  std::vector<std::string> header = {"segment", "markers"};
+  for (const sim::ReplayRun* run : runs) {
+    for (const char* measure : {" rms mm", " max mm"}) {
+      header.push_back(sim::ReplayModeName(run->mode) + measure);
+    }
+  }
+  std::vector<std::string> segments;  // in the order of their first marker
+  std::map<std::string, int> count;
+  for (const sim::MarkerTarget& m : runs.front()->markers) {
+    if (count[m.segment]++ == 0) segments.push_back(m.segment);
+  }
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> all = {"all", std::to_string(runs.front()->markers.size())};
+  for (const sim::ReplayRun* run : runs) {
+    all.push_back(Fixed(1e3 * run->marker_summary.rms_m, 2));
+    all.push_back(Fixed(1e3 * run->marker_summary.max_m, 2));
+  }
+  rows.push_back(all);
+  for (const std::string& segment : segments) {
+    std::vector<std::string> row = {segment, std::to_string(count[segment])};
+    for (const sim::ReplayRun* run : runs) {
+      const auto it = run->marker_segments.find(segment);
+      const bool measured = it != run->marker_segments.end() && it->second.frames > 0;
+      row.push_back(measured ? Fixed(1e3 * it->second.rms_m, 2) : "–");
+      row.push_back(measured ? Fixed(1e3 * it->second.max_m, 2) : "–");
+    }
+    rows.push_back(row);
+  }
+  page.AddTable(header, rows);
+}
+
 void AddSummary(const RunReportInput& in, report::HtmlPage& page) {
   page.AddHeading("Summary per chain");
   page.AddParagraph(
@@ -58,6 +101,7 @@ void AddSummary(const RunReportInput& in, report::HtmlPage& page) {
                 rows);
   page.AddParagraph("status: " + RunStatusName(in.summary->status) + "; the whole run took " +
                     Fixed(in.summary->seconds, 1) + " s.");
+  AddMarkerSummary(in, page);
 }
 
 void AddSkeleton(const RunReportInput& in, report::HtmlPage& page) {
@@ -137,6 +181,17 @@ report::Series ChainErrorSeries(const sim::ReplayRun& run, const std::string& ch
   return series;
 }
 
+// Per frame, the rms marker error over the markers seen in that frame (ReplayRun::MarkerRms).
+report::Series MarkerErrorSeries(const sim::ReplayRun& run) {
+  report::Series series{"markers", {}, {}, ""};
+  const std::size_t stride = Stride(run.time_s.size());
+  for (std::size_t f = 0; f < run.time_s.size(); f += stride) {
+    series.x.push_back(run.time_s[f]);
+    series.y.push_back(1e3 * run.MarkerRms(f));
+  }
+  return series;
+}
+
 void AddTracking(const RunReportInput& in, report::HtmlPage& page) {
   page.AddHeading("Tracking error over time");
   for (const sim::ReplayRun& run : *in.runs) {
@@ -149,14 +204,23 @@ void AddTracking(const RunReportInput& in, report::HtmlPage& page) {
       report::Series s = ChainErrorSeries(run, chain, it->second);
       if (!s.x.empty()) plot.series.push_back(std::move(s));
     }
-    std::string caption = "Root " + sim::RootModeName(run.root) + ", gravity " +
-                          (run.gravity ? "on" : "off") +
-                          "; per frame, the rms over the chain's "
-                          "sites of the distance between the simulated and captured site.";
+    const std::string caption = "Root " + sim::RootModeName(run.root) + ", gravity " +
+                                (run.gravity ? "on" : "off") +
+                                "; per frame, the rms over the chain's "
+                                "sites of the distance between the simulated and captured site.";
+    std::string diverged;
     if (run.divergence.diverged) {
-      caption += " The simulation diverged at t = " + Fixed(run.divergence.time_s, 3) + " s.";
+      diverged = " The simulation diverged at t = " + Fixed(run.divergence.time_s, 3) + " s.";
     }
-    page.AddSvg(report::LinePlotSvg(plot), caption);
+    page.AddSvg(report::LinePlotSvg(plot), caption + diverged);
+    if (run.markers.empty()) continue;
+    report::LinePlot markers{
+        mode + " replay: marker error", {"time", "s"}, {"marker error", "mm"}, {}};
+    markers.series.push_back(MarkerErrorSeries(run));
+    page.AddSvg(report::LinePlotSvg(markers),
+                "Per frame, the rms over the markers the capture saw of the distance between the "
+                "avatar's marker and the captured one." +
+                    diverged);
   }
 }
 

@@ -36,11 +36,12 @@ struct RunReportInput {
   std::vector<ReportPicture> pictures;
 };
 
-/// The page: the capture's facts; the per-chain summary; the skeleton table (joint, type,
-/// parent → child, centre, axes, errors, observability warnings); per-joint error bars; tracking
-/// error over time per chain for each replay mode; hinge angles over time per chain; joint
-/// torques (peak and rms bars); pictures (when given); notes. Throws std::invalid_argument if a
-/// pointer is null or a picture is not a PNG.
+/// The page: the capture's facts; the per-chain summary and, when the replays compared markers,
+/// the marker error (all markers, then per segment); the skeleton table (joint, type, parent →
+/// child, centre, axes, errors, observability warnings); per-joint error bars; tracking error
+/// over time per chain for each replay mode, and beside it the marker error over time; hinge
+/// angles over time per chain; joint torques (peak and rms bars); pictures (when given); notes.
+/// Throws std::invalid_argument if a pointer is null or a picture is not a PNG.
 std::string RunReportHtml(const RunReportInput& input);
 
 }  // namespace humsynth::app

@@ -102,6 +102,10 @@ RunSummary SummarizeRun(const std::string& capture, const synth::Skeleton& skele
   for (const sim::ReplayRun& run : runs) {
     if (run.divergence.diverged) summary.status = RunStatus::kDiverged;
     const bool dynamic = run.mode == sim::ReplayMode::kDynamic;
+    if (!run.markers.empty() && run.marker_summary.frames > 0) {
+      (dynamic ? summary.dynamic_marker_rms_m : summary.kinematic_marker_rms_m) =
+          run.marker_summary.rms_m;
+    }
     Pool pos_all, rot_all;
     for (const auto& [name, s] : run.chains) {
       ChainSummary& c = chains[name];
@@ -137,9 +141,18 @@ std::string RunSummaryTable(const RunSummary& summary) {
   };
   for (const ChainSummary& c : summary.chains) row(c);
   row(summary.overall);
+  const bool markers =
+      std::isfinite(summary.kinematic_marker_rms_m) || std::isfinite(summary.dynamic_marker_rms_m);
+  if (markers) {
+    // In the kin mm and dyn mm columns: the same replays, measured at the markers.
+    std::snprintf(line, sizeof line, "%-7s %6s %11s %11s %11.2f %11.2f\n", "markers", "", "", "",
+                  1e3 * summary.kinematic_marker_rms_m, 1e3 * summary.dynamic_marker_rms_m);
+    text += line;
+  }
   std::snprintf(line, sizeof line,
                 "joint: the chain's worst joint, rms over frames; kin/dyn: replay tracking rms "
-                "over the chain's sites; %s in %.1f s\n",
+                "over the chain's sites%s; %s in %.1f s\n",
+                markers ? " (markers: over every marker)" : "",
                 RunStatusName(summary.status).c_str(), summary.seconds);
   text += line;
   return text;
@@ -154,6 +167,12 @@ std::string RunSummaryJson(const RunSummary& summary) {
   j["chains"] = nlohmann::json::object();
   for (const ChainSummary& c : summary.chains) j["chains"][c.chain] = ChainJson(c);
   j["overall"] = ChainJson(summary.overall);
+  nlohmann::json markers = nlohmann::json::object();
+  for (const auto& [mode, rms] : {std::pair{"kinematic", summary.kinematic_marker_rms_m},
+                                  std::pair{"dynamic", summary.dynamic_marker_rms_m}}) {
+    if (std::isfinite(rms)) markers[mode] = {{"rms_m", rms}};
+  }
+  if (!markers.empty()) j["markers"] = markers;
   return j.dump(2) + "\n";
 }
 
@@ -177,6 +196,15 @@ RunSummary ReadRunSummaryJson(const std::string& path) {
     }
   }
   if (j.contains("overall")) summary.overall = ChainFromJson("all", j["overall"]);
+  if (j.contains("markers") && j["markers"].is_object()) {
+    const nlohmann::json& markers = j["markers"];
+    if (markers.contains("kinematic")) {
+      summary.kinematic_marker_rms_m = ReadNumber(markers["kinematic"], "rms_m");
+    }
+    if (markers.contains("dynamic")) {
+      summary.dynamic_marker_rms_m = ReadNumber(markers["dynamic"], "rms_m");
+    }
+  }
   return summary;
 }
 

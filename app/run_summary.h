@@ -41,16 +41,22 @@ struct RunSummary {
   double seconds = 0.0;              ///< the whole run, wall time
   std::vector<ChainSummary> chains;  ///< those with a joint or a tracked site, in ChainOrder()
   ChainSummary overall;              ///< chain "all": worst joint, tracking pooled over chains
+  /// Replay: the rms distance between the model's markers and the captured ones, every sample of
+  /// every marker pooled; NaN where none was compared (no markers, or the mode not run).
+  double kinematic_marker_rms_m = kUnmeasured;
+  double dynamic_marker_rms_m = kUnmeasured;
 };
 
 RunSummary SummarizeRun(const std::string& capture, const synth::Skeleton& skeleton,
                         const std::vector<sim::ReplayRun>& runs, double seconds);
 
-/// The table printed at the end of `run`: mm and degrees.
+/// The table printed at the end of `run`: mm and degrees; a row `markers` under the chains when
+/// markers were compared.
 std::string RunSummaryTable(const RunSummary& summary);
 
 /// DIR/run.json: `{"format": "humsynth.run/1", "capture", "status", "seconds", "chains": {name:
-/// {...}}, "overall": {...}}` in SI units, NaN as null.
+/// {...}}, "overall": {...}}` in SI units, NaN as null; with markers compared also `"markers":
+/// {mode: {"rms_m"}}` for each mode that compared them.
 std::string RunSummaryJson(const RunSummary& summary);
 /// Reads what RunSummaryJson wrote; throws InputError naming the file when it is not one.
 RunSummary ReadRunSummaryJson(const std::string& path);

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "batch_command.h"
 #include "batch_index.h"
@@ -117,10 +118,50 @@ TEST(BatchIndex, CsvQuotesReasonsAndLeavesUnmeasuredCellsEmpty) {
   failed.reason = "x/bad.c3d: byte 3: \"not\" a C3D, sorry";
   const std::string csv = BatchSummaryCsv({failed});
   EXPECT_THAT(csv, HasSubstr("x/bad.c3d,bad,failed,\"x/bad.c3d: byte 3: \"\"not\"\" a C3D, "
-                             "sorry\",,,,,,,\n"));
+                             "sorry\",,,,,,,,,\n"));
   const std::string html = BatchIndexHtml({failed}, "lab");
   EXPECT_THAT(html, HasSubstr("&quot;not&quot; a C3D"));
   EXPECT_THAT(html, ::testing::Not(HasSubstr("<a href")));  // no report, no link
+}
+
+TEST(RunSummary, MarkerRmsRoundTripsPerModeAndIsAbsentWhenUnmeasured) {
+  RunSummary summary;
+  summary.kinematic_marker_rms_m = 1.0 / 3.0 * 1e-3;
+  const std::string json = RunSummaryJson(summary);
+  const nlohmann::json j = nlohmann::json::parse(json);
+  EXPECT_EQ(j.at("markers").at("kinematic").at("rms_m"), summary.kinematic_marker_rms_m);
+  EXPECT_FALSE(j.at("markers").contains("dynamic"));  // that mode compared none
+  const std::string path = ::testing::TempDir() + "/run_summary_markers_test.json";
+  synth::WriteFileAtomically(path, json);
+  const RunSummary back = ReadRunSummaryJson(path);
+  EXPECT_EQ(back.kinematic_marker_rms_m, summary.kinematic_marker_rms_m);  // 17 digits
+  EXPECT_TRUE(std::isnan(back.dynamic_marker_rms_m));
+  EXPECT_FALSE(nlohmann::json::parse(RunSummaryJson(RunSummary{})).contains("markers"));
+  // The table gets a row for the markers only when there are some.
+  EXPECT_THAT(RunSummaryTable(summary), HasSubstr("\nmarkers "));
+  EXPECT_THAT(RunSummaryTable(summary), HasSubstr("0.33"));
+  EXPECT_THAT(RunSummaryTable(RunSummary{}), ::testing::Not(HasSubstr("markers")));
+}
+
+TEST(BatchIndex, MarkerColumnsFollowTheChainColumns) {
+  BatchRow row;
+  row.capture = {"lab/walk.c3d", "", "", "walk"};
+  row.status = BatchStatus::kOk;
+  row.has_summary = true;
+  row.summary.overall.dynamic_rot_rms_rad = 0.0;
+  row.summary.kinematic_marker_rms_m = 0.0012344;
+  row.summary.dynamic_marker_rms_m = 0.0045;
+  row.summary.seconds = 2.5;
+  const std::string csv = BatchSummaryCsv({row});
+  EXPECT_THAT(
+      csv, ::testing::StartsWith("capture,name,status,reason,joint_pos_rms_mm,joint_rot_rms_deg,"
+                                 "kinematic_pos_rms_mm,dynamic_pos_rms_mm,dynamic_rot_rms_deg,"
+                                 "kinematic_marker_rms_mm,dynamic_marker_rms_mm,seconds,report\n"));
+  EXPECT_THAT(csv,
+              HasSubstr("\nlab/walk.c3d,walk,ok,,,,,,0.000,1.234,4.500,2.50,walk/report.html\n"));
+  const std::string html = BatchIndexHtml({row}, "lab");
+  EXPECT_THAT(html, HasSubstr("kinematic marker mm"));
+  EXPECT_THAT(html, HasSubstr("<td>1.2</td><td>4.5</td>"));
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -92,14 +93,40 @@ TEST_F(RunReportTest, HoldsEverySectionAndItsPlots) {
   EXPECT_THAT(headings, ::testing::ElementsAre("Capture", "Summary per chain", "Skeleton",
                                                "Tracking error over time", "Hinge angles over time",
                                                "Joint torques", "Notes"));
-  // 2 error bar charts, 1 tracking plot per mode (2), 1 hinge plot per chain (5), 2 torque charts.
-  EXPECT_EQ(Elements(doc, "svg").size(), 11u);
-  EXPECT_EQ(Elements(doc, "path", "series").size(), 2u * 5u + 27u);  // chains per mode + hinges
+  // 2 error bar charts, 1 tracking plot and 1 marker-error plot per mode (4), 1 hinge plot per
+  // chain (5), 2 torque charts.
+  EXPECT_EQ(Elements(doc, "svg").size(), 13u);
+  // Chains and the markers per mode, then the hinges.
+  EXPECT_EQ(Elements(doc, "path", "series").size(), 2u * (5u + 1u) + 27u);
   EXPECT_EQ(Elements(doc, "img").size(), 0u);  // no pictures given: no section
   // The skeleton table: a row per joint (14 with the rigid lumbar), naming type and chain.
   EXPECT_THAT(html, HasSubstr("<td>knee_l</td><td>T</td><td>thigh_l → shank_l</td>"));
   EXPECT_THAT(html, HasSubstr("<td>marker set</td><td>generated</td>"));
   EXPECT_THAT(html, HasSubstr("<td>frames</td><td>40</td>"));
+}
+
+TEST_F(RunReportTest, MarkerErrorIsSummarisedPerSegmentAndPlottedPerMode) {
+  const std::string html = RunReportHtml(Input());
+  tinyxml2::XMLDocument doc;
+  ASSERT_TRUE(ParsesAsXml(html, doc));
+  std::vector<std::string> subheadings;
+  for (const tinyxml2::XMLElement* h : Elements(doc, "h3")) subheadings.push_back(h->GetText());
+  EXPECT_THAT(subheadings, ::testing::Contains("Marker error"));
+  // The generated performer has four markers on each of its 15 segments.
+  EXPECT_THAT(html, HasSubstr("<th>segment</th><th>markers</th><th>kinematic rms mm</th>"));
+  EXPECT_THAT(html, HasSubstr("<td>all</td><td>60</td>"));
+  EXPECT_THAT(html, HasSubstr("<td>thigh_l</td><td>4</td>"));
+  for (const char* mode : {"kinematic", "dynamic"}) {
+    EXPECT_THAT(html, HasSubstr(std::string(mode) + " replay: marker error")) << mode;
+  }
+  // Without markers (a BVH capture's runs), neither.
+  std::vector<sim::ReplayRun> without = *runs_;
+  for (sim::ReplayRun& run : without) run.markers.clear();
+  RunReportInput input = Input();
+  input.runs = &without;
+  const std::string plain = RunReportHtml(input);
+  EXPECT_THAT(plain, ::testing::Not(HasSubstr("Marker error")));
+  EXPECT_THAT(plain, ::testing::Not(HasSubstr("marker error")));
 }
 
 TEST_F(RunReportTest, PicturesAreEmbeddedOnlyWhenGiven) {
@@ -135,6 +162,72 @@ TEST_F(RunReportTest, RunIntoFolderWritesEveryFileOfTheRun) {
   }
   EXPECT_EQ(err.str(), "");  // progress is off and nothing failed
   EXPECT_THAT(synth::ReadFileBytes((folder / "run.log").string()), HasSubstr("marker set: "));
+}
+
+// A noise-free performer through `run` (every stage in memory), then `replay` of the folder it
+// wrote (markers.csv and skeleton.json's markers): the same marker figures.
+// - The segment-frame trajectory reproduces noise-free segment frames, so the kinematic marker
+//   error is what the float C3D file leaves: 32-bit floats of millimetre coordinates, a relative
+//   6e-8 of 1-2 m, 1e-7 m per coordinate, through the cluster fits and the synthesis. 0.01 mm
+//   (1e-5 m) is a hundred times that, and is also what the whole pipeline must reach on
+//   noise-free data; a marker placed on the wrong segment or a site off its body shows at
+//   millimetres.
+// - markers.csv and the trajectory hold 17 digits, read back as the same doubles, so the replay
+//   of the folder repeats the run's arithmetic: 1e-9 m leaves room only for rounding.
+TEST(RunMarkers, AReplayOfTheRunFolderMeasuresTheMarkersAsTheRunInMemory) {
+  const fs::path dir =
+      fs::path(::testing::TempDir()) / ("run_markers_test_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  synth::PerformerOptions performer;
+  performer.frames = 40;
+  synth::WritePerformer(synth::GeneratePerformer(performer), (dir / "in").string());
+  const fs::path folder = dir / "run";
+  fs::create_directories(folder);
+  RunOptions options;
+  options.synth.capture.capture = (dir / "in" / "capture.c3d").string();
+  std::ostringstream err;
+  const RunSummary summary = RunIntoFolder(options, folder, err);
+  ASSERT_TRUE(fs::exists(folder / "markers.csv"));
+  const nlohmann::json in_memory =
+      nlohmann::json::parse(synth::ReadFileBytes((folder / "tracking.json").string()));
+  const nlohmann::json& kinematic = in_memory.at("kinematic").at("markers");
+  EXPECT_EQ(kinematic.at("per_marker").size(), 60u);  // four on each of the 15 segments
+  EXPECT_EQ(kinematic.at("frames"), 40 * 60);
+  EXPECT_LE(kinematic.at("rms_m").get<double>(), 1e-5);
+  EXPECT_LE(kinematic.at("max_m").get<double>(), 1e-5);
+  EXPECT_EQ(summary.kinematic_marker_rms_m, kinematic.at("rms_m").get<double>());
+  EXPECT_EQ(summary.dynamic_marker_rms_m,
+            in_memory.at("dynamic").at("markers").at("rms_m").get<double>());
+  const nlohmann::json run_json =
+      nlohmann::json::parse(synth::ReadFileBytes((folder / "run.json").string()));
+  EXPECT_EQ(run_json.at("markers").at("kinematic").at("rms_m"), kinematic.at("rms_m"));
+  EXPECT_THAT(synth::ReadFileBytes((folder / "run.log").string()), HasSubstr("\nmarkers "));
+
+  ReplayCommandOptions replay;
+  replay.dir = folder.string();
+  std::ostringstream quiet;
+  const std::vector<sim::ReplayRun> runs = ReplayDir(replay, quiet, quiet);
+  ASSERT_EQ(runs.size(), 2u);
+  for (const sim::ReplayRun& run : runs) {
+    const std::string mode = sim::ReplayModeName(run.mode);
+    SCOPED_TRACE(mode);
+    const nlohmann::json& m = in_memory.at(mode).at("markers");
+    EXPECT_NEAR(run.marker_summary.rms_m, m.at("rms_m").get<double>(), 1e-9);
+    EXPECT_NEAR(run.marker_summary.p95_m, m.at("p95_m").get<double>(), 1e-9);
+    EXPECT_NEAR(run.marker_summary.max_m, m.at("max_m").get<double>(), 1e-9);
+    EXPECT_EQ(run.marker_summary.frames, m.at("frames").get<int>());
+    ASSERT_EQ(run.per_marker.size(), m.at("per_marker").size());
+    for (const auto& [label, figures] : m.at("per_marker").items()) {
+      ASSERT_TRUE(run.per_marker.count(label)) << label;  // labels, not site names, both ways
+      EXPECT_NEAR(run.per_marker.at(label).rms_m, figures.at("rms_m").get<double>(), 1e-9);
+      EXPECT_NEAR(run.per_marker.at(label).max_m, figures.at("max_m").get<double>(), 1e-9);
+      EXPECT_EQ(run.per_marker.at(label).frames, figures.at("frames").get<int>());
+    }
+    for (const auto& [segment, figures] : m.at("segments").items()) {
+      EXPECT_NEAR(run.marker_segments.at(segment).rms_m, figures.at("rms_m").get<double>(), 1e-9);
+    }
+  }
+  fs::remove_all(dir);
 }
 
 // run.log's message lines that a reader of the report should see, by kind in the order of the

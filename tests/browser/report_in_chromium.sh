@@ -76,12 +76,13 @@ for log in screenshot dom; do
 done
 
 svgs=$(grep -o '<svg ' "$work/dom.html" | wc -l)
-# 2 error bar charts, a tracking plot per replay mode (2), hinge angles per chain (5), 2 torque charts.
-[ "$svgs" -eq 11 ]
-check $? "the DOM holds the 11 SVG plots (got $svgs)"
+# 2 error bar charts, a tracking plot and a marker-error plot per replay mode (4), hinge angles per
+# chain (5), 2 torque charts.
+[ "$svgs" -eq 13 ]
+check $? "the DOM holds the 13 SVG plots (got $svgs)"
 paths=$(grep -o 'class="series"' "$work/dom.html" | wc -l)
-[ "$paths" -ge 37 ]
-check $? "the plots hold their lines: $paths of at least 2 x 5 chains + 27 hinges"
+[ "$paths" -ge 39 ]
+check $? "the plots hold their lines: $paths of at least 2 x (5 chains + markers) + 27 hinges"
 for heading in "Capture" "Summary per chain" "Skeleton" "Tracking error over time" \
     "Hinge angles over time" "Joint torques"; do
   grep -q "<h2>$heading</h2>" "$work/dom.html"
