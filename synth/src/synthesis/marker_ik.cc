@@ -166,6 +166,20 @@ class FrameFit {
     return Cost(frame, hold, pose);
   }
 
+  // Moves the root by the mean miss of the visible markers, nothing else: all that one or two
+  // markers determine without a guess (a performer walking out of the volume is followed).
+  void Follow(int frame, Pose& pose) {
+    kinematics_.Pose(pose.root, pose.angles.data(), state_);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (const ModelMarker& m : model_) {
+      if (!markers_.Visible(frame, m.column)) continue;
+      sum += markers_.position(frame, m.column) - state_.segments[m.segment](m.reference);
+      ++n;
+    }
+    if (n > 0) pose.root.translation += sum / n;
+  }
+
   // Distance of each fitted marker from the model at `pose` (NaN where hidden).
   void Distances(int frame, const Pose& pose, std::vector<double>& out) {
     kinematics_.Pose(pose.root, pose.angles.data(), state_);
@@ -347,6 +361,7 @@ MarkerIkResult SolveMarkerIk(const Skeleton& skeleton, const WorldMarkers& marke
   auto solve = [&](int f, Pose& pose) {
     if (fit.VisibleCount(f) < kMinMarkers) {
       held.push_back(f);
+      fit.Follow(f, pose);
     } else {
       const std::vector<double> hold = pose.angles;
       out.iterations += fit.Solve(f, hold, pose);
@@ -399,7 +414,8 @@ MarkerIkResult SolveMarkerIk(const Skeleton& skeleton, const WorldMarkers& marke
     out.messages.push_back("marker fit: " + std::to_string(held.size()) + " frame" +
                            (held.size() == 1 ? "" : "s") + " with fewer than " +
                            std::to_string(kMinMarkers) +
-                           " visible markers kept the pose of the frame before (frames " +
+                           " visible markers kept the pose of the frame before, moved only to "
+                           "follow the markers they saw (frames " +
                            FrameList(held) + ")");
   }
   return out;

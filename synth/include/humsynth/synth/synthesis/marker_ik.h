@@ -57,7 +57,8 @@ struct MarkerIkResult {
   std::vector<double> rms_m;
   /// Per Skeleton::markers entry: samples farther than reject_m after the fit.
   std::vector<int> rejected;
-  /// Frames with too few visible markers to fit, which kept the previous frame's pose.
+  /// Frames with too few visible markers to fit, which kept the previous frame's angles and
+  /// orientation, the root only moved by the visible markers' mean miss.
   int held_frames = 0;
   int iterations = 0;  ///< Gauss–Newton steps over all frames
   /// Plain words: markers rejected and how often, frames held.
