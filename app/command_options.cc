@@ -25,8 +25,11 @@ void AddSynthOptions(CLI::App& command, SynthOptions& synth, SynthCommandLine& l
                   "the reference configuration (default: the first frame in which every "
                   "segment is tracked)")
       ->check(CLI::NonNegativeNumber);
-  command.add_option("--topology", synth.topology,
-                     "a humsynth.topology/1 file setting joint types (R, T, S, rigid)");
+  command
+      .add_option("--topology", synth.topology,
+                  "paper (the paper's joints exactly: the lumbar rigid), default, or a "
+                  "humsynth.topology/1 file setting joint types (R, T, S, rigid)")
+      ->type_name("paper|FILE");
   command
       .add_option("--translation-scale", synth.joint.translation_scale_m,
                   "weigh the translation part of the error by 1/L metres (0: the paper's "

@@ -85,6 +85,9 @@ synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostre
 
 SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log) {
   options.avatar.Validate();  // before minutes of synthesis, not after
+  // Before the capture is read, too: a mistyped name is said at once.
+  const synth::Topology topology =
+      options.topology.empty() ? synth::Topology{} : synth::TopologyFromOption(options.topology);
   SynthRun run;
   run.frames = LoadSegmentFrames(options.capture, log, &run.facts);
   if (!options.capture.display_path.empty()) run.frames.source = options.capture.display_path;
@@ -94,7 +97,7 @@ SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& 
   synthesis.frame_selection = options.frame_selection;
   synthesis.max_frames = options.max_frames;
   synthesis.repeats = options.repeats;
-  if (!options.topology.empty()) synthesis.topology = synth::ReadTopology(options.topology);
+  synthesis.topology = topology;
   run.result = synth::SynthesizeSkeleton(frames, synthesis);
   const synth::SynthesisResult& result = run.result;
   for (const std::string& message : result.messages) log << "synthesis: " << message << "\n";

@@ -39,7 +39,7 @@ synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostre
 
 struct SynthOptions {
   CaptureOptions capture;
-  std::string topology;  ///< topology file; empty: the paper's
+  std::string topology;  ///< `paper`, `default` or a topology file; empty: the default
   synth::JointSynthesisOptions joint;
   synth::FrameSelection frame_selection = synth::FrameSelection::kAll;
   int max_frames = 0;

@@ -20,6 +20,7 @@ humsynth_add_test(synth_test
     synth/framing/shared_segment_frames_test.cc
     synth/io/segments_csv_test.cc
     synth/io/skeleton_json_test.cc
+    synth/io/topology_file_test.cc
     synth/io/trajectory_csv_test.cc
     synth/math/autodiff_test.cc
     synth/math/dual_quaternion_test.cc

@@ -30,4 +30,19 @@ Topology ParseTopology(const std::string& text, const std::string& path) {
 
 Topology ReadTopology(const std::string& path) { return ParseTopology(ReadFileBytes(path), path); }
 
+Topology TopologyFromOption(const std::string& name_or_path) {
+  if (name_or_path == "paper") return PaperTopology();
+  if (name_or_path == "default") return {};
+  std::string text;
+  try {
+    text = ReadFileBytes(name_or_path);
+  } catch (const InputError& e) {
+    throw InputError("topology '" + name_or_path +
+                     "' is neither a built-in one (paper, default) nor a readable "
+                     "humsynth.topology/1 file (" +
+                     e.what() + ")");
+  }
+  return ParseTopology(text, name_or_path);
+}
+
 }  // namespace humsynth::synth

@@ -7,4 +7,6 @@ JointType Topology::TypeOf(const JointDef& joint) const {
   return it == types.end() ? joint.type : it->second;
 }
 
+Topology PaperTopology() { return Topology{{{"lumbar", JointType::kRigid}}}; }
+
 }  // namespace humsynth::synth
