@@ -27,8 +27,8 @@ void AddSynthOptions(CLI::App& command, SynthOptions& synth, SynthCommandLine& l
       ->check(CLI::NonNegativeNumber);
   command
       .add_option("--topology", synth.topology,
-                  "paper (the paper's joints exactly: the lumbar rigid), default, or a "
-                  "humsynth.topology/1 file setting joint types (R, T, S, rigid)")
+                  "paper (the paper's joints exactly: the lumbar rigid), default (the lumbar "
+                  "S), or a humsynth.topology/1 file setting joint types (R, T, S, rigid)")
       ->type_name("paper|FILE");
   command
       .add_option("--translation-scale", synth.joint.translation_scale_m,

@@ -16,6 +16,7 @@
 #include <humsynth/synth/framing/segment_fit.h>
 #include <humsynth/synth/math/error_metric.h>
 #include <humsynth/synth/model/body_model.h>
+#include <humsynth/synth/model/topology.h>
 #include <humsynth/synth/synthesis/joint_estimate.h>
 #include <humsynth/synth/synthesis/joint_synthesis.h>
 #include <humsynth/synth/synthesis/skeleton_synthesis.h>
@@ -161,7 +162,10 @@ CaseResult Analyse(const std::string& name, bool real, const hs::SegmentFrames& 
   CaseResult out;
   out.name = name;
   out.real = real;
-  const hs::SynthesisResult result = hs::SynthesizeSkeleton(frames);
+  // The paper's topology exactly (its lumbar rigid), as the study compares with its figures.
+  hs::SynthesisOptions options;
+  options.topology = hs::PaperTopology();
+  const hs::SynthesisResult result = hs::SynthesizeSkeleton(frames, options);
   for (std::size_t i = 0; i < result.skeleton.joints.size(); ++i) {
     const hs::SkeletonJoint& j = result.skeleton.joints[i];
     const hs::JointSolution& s = result.solutions[i];
@@ -686,7 +690,8 @@ int main(int argc, char** argv) {
   Report report;
   report.Text("# humsynth: the paper's study (Sect. V, Fig. 6 and 7) reproduced\n");
   report.Text(
-      "Whole skeleton per case: SynthesizeSkeleton with default options (hierarchical, Ceres LM "
+      "Whole skeleton per case: SynthesizeSkeleton in the paper's topology (--topology paper: the "
+      "lumbar rigid), otherwise default options (hierarchical, Ceres LM "
       "per joint, local origin, paper's metric). 'mean eps' = the paper's 8-component error "
       "averaged over frames; pos/rot = RMS over frames at the child segment's origin; ms/joint = "
       "SolveJoint's time (structure and all frames' angles), one core.");

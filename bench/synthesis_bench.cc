@@ -14,6 +14,7 @@
 #include <ceres/line_manifold.h>
 #include <ceres/rotation.h>
 #include <humsynth/synth/model/body_model.h>
+#include <humsynth/synth/model/topology.h>
 #include "heap.h"
 #include <humsynth/synth/synthesis/joint_estimate.h>
 #include <humsynth/synth/synthesis/joint_synthesis.h>
@@ -43,6 +44,24 @@ constexpr int kPerTypeFrames[] = {131, 1500};  // the paper's MC-WANDER effectiv
 constexpr int kVariantFrames = 1500;
 constexpr int kSubsample = 150;  // structure samples for the subsampled variants
 
+// The paper's topology, as its timings are: the performer's trunk is rigid, and the default's S
+// lumbar would only add a joint whose motion is noise.
+const std::vector<hs::JointDef>& PaperJoints() {
+  static const std::vector<hs::JointDef> joints = [] {
+    std::vector<hs::JointDef> out = hs::DefaultJoints();
+    const hs::Topology paper = hs::PaperTopology();
+    for (hs::JointDef& def : out) def.type = paper.TypeOf(def);
+    return out;
+  }();
+  return joints;
+}
+
+hs::SynthesisOptions PaperOptions() {
+  hs::SynthesisOptions options;
+  options.topology = hs::PaperTopology();
+  return options;
+}
+
 const hs::Performer& GetPerformer(int frames) {
   static std::map<int, hs::Performer> cache;
   auto it = cache.find(frames);
@@ -71,7 +90,7 @@ const std::vector<JointProblem>& GetJointProblems(int frames) {
     const hs::Performer& p = GetPerformer(frames);
     const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
     std::vector<JointProblem> problems;
-    for (const hs::JointDef& def : hs::DefaultJoints()) {
+    for (const hs::JointDef& def : PaperJoints()) {
       if (def.type == JointType::kRigid) continue;
       hs::JointMotion motion = hs::RelativeJointMotion(segments, def.parent, def.child);
       hs::JointEstimate estimate = hs::EstimateJoint(def.name, def.type, motion);
@@ -95,7 +114,7 @@ void BM_WholeSkeleton(benchmark::State& state) {
   int joints = 0;
   for (auto _ : state) {
     const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
-    const hs::SynthesisResult result = hs::SynthesizeSkeleton(segments);
+    const hs::SynthesisResult result = hs::SynthesizeSkeleton(segments, PaperOptions());
     joints = static_cast<int>(result.solutions.size());
     benchmark::DoNotOptimize(result.trajectory.angles.data());
   }
@@ -128,7 +147,7 @@ double ThreadSeconds() {
 // The closed-form estimate alone (segment fitting, then EstimateJoint for every joint).
 void RunClosedForm(const hs::Performer& p) {
   const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
-  for (const hs::JointDef& def : hs::DefaultJoints()) {
+  for (const hs::JointDef& def : PaperJoints()) {
     if (!segments.find(def.parent) || !segments.find(def.child)) continue;
     const hs::JointMotion motion = hs::RelativeJointMotion(segments, def.parent, def.child);
     const hs::JointEstimate estimate = hs::EstimateJoint(def.name, def.type, motion);
@@ -149,7 +168,7 @@ void BM_WholeVsClosedFormAlternated(benchmark::State& state) {
     RunClosedForm(p);
     const double t1 = ThreadSeconds();
     const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
-    const hs::SynthesisResult result = hs::SynthesizeSkeleton(segments);
+    const hs::SynthesisResult result = hs::SynthesizeSkeleton(segments, PaperOptions());
     benchmark::DoNotOptimize(result.trajectory.angles.data());
     const double t2 = ThreadSeconds();
     ratios.push_back((t2 - t1) / (t1 - t0));
@@ -167,7 +186,7 @@ BENCHMARK(BM_WholeVsClosedFormAlternated)->Arg(1500)->Iterations(15)->Unit(bench
 void BM_WholeSkeletonBlocks(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
   const hs::Performer& p = GetPerformer(frames);
-  hs::SynthesisOptions options;
+  hs::SynthesisOptions options = PaperOptions();
   options.joint.solver = hs::JointSolver::kBlocks;
   for (auto _ : state) {
     const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
@@ -188,7 +207,7 @@ void BM_WholeSkeletonSubsampled(benchmark::State& state) {
   const hs::Performer& p = GetPerformer(frames);
   for (auto _ : state) {
     const hs::SegmentFrames segments = hs::FitSegmentFrames(p.markers, p.marker_set);
-    for (const hs::JointDef& def : hs::DefaultJoints()) {
+    for (const hs::JointDef& def : PaperJoints()) {
       if (def.type == JointType::kRigid) continue;
       const hs::JointMotion motion = hs::RelativeJointMotion(segments, def.parent, def.child);
       const hs::JointMotion few = Subsample(motion, kSubsample);
@@ -216,7 +235,7 @@ BENCHMARK(BM_WholeSkeletonSubsampled)
 void BM_WholeSkeletonInformative(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
   const hs::Performer& p = GetPerformer(frames);
-  hs::SynthesisOptions options;
+  hs::SynthesisOptions options = PaperOptions();
   options.frame_selection = hs::FrameSelection::kInformative;
   options.max_frames = kSubsample;
   for (auto _ : state) {

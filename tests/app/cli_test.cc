@@ -98,7 +98,8 @@ TEST(Cli, SynthWritesTheDesignedFiles) {
        {"neck", "shoulder_l", "elbow_r", "wrist_l", "hip_r", "knee_l", "ankle_r"}) {
     EXPECT_THAT(run.output, HasSubstr(joint));
   }
-  EXPECT_THAT(run.output, HasSubstr("14 joints, 27 hinges, 240 frames"));
+  // The paper's 27 hinges and the default S lumbar's 3.
+  EXPECT_THAT(run.output, HasSubstr("14 joints, 30 hinges, 240 frames"));
   for (const char* file :
        {"skeleton.json", "trajectory.csv", "segments.csv", "avatar.xml", "scene.xml"}) {
     EXPECT_EQ(std::system(("test -s " + dir + "/out/" + file).c_str()), 0) << file;
@@ -115,6 +116,25 @@ TEST(Cli, SynthWritesTheDesignedFiles) {
       "absent.json");
 }
 
+TEST(Cli, SynthTopologyPaperGivesThePapersJointsAndAnUnknownNameIsBadInput) {
+  const std::string dir = TempDir("topology");
+  ASSERT_EQ(RunHumsynth("generate --motion rom --frames 60 -o " + dir + "/in").status, 0);
+  const CommandResult paper =
+      RunHumsynth("synth " + dir + "/in/capture.c3d --topology paper -o " + dir + "/paper");
+  ASSERT_EQ(paper.status, 0) << paper.output;
+  EXPECT_THAT(paper.output, HasSubstr("14 joints, 27 hinges, 60 frames"));  // the lumbar rigid
+  EXPECT_THAT(paper.output, HasSubstr("\nlumbar      rigid "));
+  EXPECT_NE(std::system(("grep -q 'lumbar_1' " + dir + "/paper/avatar.xml").c_str()), 0);
+  const CommandResult def =
+      RunHumsynth("synth " + dir + "/in/capture.c3d --topology default -o " + dir + "/default");
+  ASSERT_EQ(def.status, 0) << def.output;
+  EXPECT_THAT(def.output, HasSubstr("14 joints, 30 hinges, 60 frames"));
+  EXPECT_THAT(def.output, HasSubstr("\nlumbar      S "));
+  EXPECT_EQ(std::system(("grep -q 'name=\"lumbar_1\"' " + dir + "/default/avatar.xml").c_str()), 0);
+  ExpectBadInput("synth " + dir + "/in/capture.c3d --topology papr -o " + dir + "/bad", "'papr'");
+  EXPECT_THAT(RunHumsynth("synth --help").output, HasSubstr("--topology paper|FILE"));
+}
+
 TEST(Cli, SynthRefusesABadMassBeforeSynthesizing) {
   const std::string dir = TempDir("mass");
   ASSERT_EQ(RunHumsynth("generate --frames 20 -o " + dir + "/in").status, 0);
@@ -129,7 +149,7 @@ TEST(Cli, SynthSolverPicksTheProblemShapeAndRefusesOthers) {
   const CommandResult blocks =
       RunHumsynth("synth " + dir + "/in/capture.c3d --solver blocks -o " + dir + "/blocks");
   ASSERT_EQ(blocks.status, 0) << blocks.output;
-  EXPECT_THAT(blocks.output, HasSubstr("14 joints, 27 hinges, 60 frames"));
+  EXPECT_THAT(blocks.output, HasSubstr("14 joints, 30 hinges, 60 frames"));
   EXPECT_EQ(std::system(("test -s " + dir + "/blocks/skeleton.json").c_str()), 0);
   ExpectBadInput("synth " + dir + "/in/capture.c3d --solver schur -o " + dir + "/bad", "--solver");
 }

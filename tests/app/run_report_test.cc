@@ -94,10 +94,12 @@ TEST_F(RunReportTest, HoldsEverySectionAndItsPlots) {
                                                "Joint torques", "Notes"));
   // 2 error bar charts, 1 tracking plot per mode (2), 1 hinge plot per chain (5), 2 torque charts.
   EXPECT_EQ(Elements(doc, "svg").size(), 11u);
-  EXPECT_EQ(Elements(doc, "path", "series").size(), 2u * 5u + 27u);  // chains per mode + hinges
+  // chains per mode + hinges: the paper's 27 and the default lumbar's 3
+  EXPECT_EQ(Elements(doc, "path", "series").size(), 2u * 5u + 30u);
   EXPECT_EQ(Elements(doc, "img").size(), 0u);  // no pictures given: no section
-  // The skeleton table: a row per joint (14 with the rigid lumbar), naming type and chain.
+  // The skeleton table: a row per joint (14 with the lumbar), naming type and chain.
   EXPECT_THAT(html, HasSubstr("<td>knee_l</td><td>T</td><td>thigh_l → shank_l</td>"));
+  EXPECT_THAT(html, HasSubstr("<td>lumbar</td><td>S</td><td>pelvis → thorax</td>"));
   EXPECT_THAT(html, HasSubstr("<td>marker set</td><td>generated</td>"));
   EXPECT_THAT(html, HasSubstr("<td>frames</td><td>40</td>"));
 }

@@ -80,8 +80,8 @@ svgs=$(grep -o '<svg ' "$work/dom.html" | wc -l)
 [ "$svgs" -eq 11 ]
 check $? "the DOM holds the 11 SVG plots (got $svgs)"
 paths=$(grep -o 'class="series"' "$work/dom.html" | wc -l)
-[ "$paths" -ge 37 ]
-check $? "the plots hold their lines: $paths of at least 2 x 5 chains + 27 hinges"
+[ "$paths" -ge 40 ]
+check $? "the plots hold their lines: $paths of at least 2 x 5 chains + 30 hinges (the paper's 27, the lumbar's 3)"
 for heading in "Capture" "Summary per chain" "Skeleton" "Tracking error over time" \
     "Hinge angles over time" "Joint torques"; do
   grep -q "<h2>$heading</h2>" "$work/dom.html"

@@ -111,7 +111,7 @@ TEST(AvatarToMjcf, WritesDesignsElementsAndNoOptions) {
   const tinyxml2::XMLElement* free = pelvis->FirstChildElement("joint");
   EXPECT_STREQ(free->Attribute("name"), "root");
   EXPECT_STREQ(free->Attribute("type"), "free");
-  // The lumbar is rigid in the paper's topology: the thorax has no joint.
+  // The lumbar is rigid in the paper's topology, the performer's truth: the thorax has no joint.
   const tinyxml2::XMLElement* thorax = FindNamed(pelvis, "body", "thorax");
   ASSERT_NE(thorax, nullptr);
   EXPECT_EQ(thorax->FirstChildElement("joint"), nullptr);

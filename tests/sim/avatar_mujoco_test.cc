@@ -144,8 +144,8 @@ TEST_F(Avatar, PartialSkeletonExportsAndLoads) {
 }
 
 TEST_F(Avatar, SphericalLumbarGivesTheThoraxThreeHingesFirst) {
-  // A topology file may make the lumbar S (docs/file-formats.md): its hinges come first in
-  // trajectory.csv.
+  // The default topology makes the lumbar S (docs/file-formats.md; the truth here is the
+  // paper's, rigid): its hinges come first in trajectory.csv.
   Skeleton s = Truth();
   synth::SkeletonJoint& lumbar = s.joints.front();
   ASSERT_EQ(lumbar.name, "lumbar");

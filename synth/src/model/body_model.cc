@@ -34,7 +34,7 @@ int SegmentIndex(std::string_view name) {
 const std::vector<JointDef>& DefaultJoints() {
   using T = JointType;
   static const std::vector<JointDef> joints = {
-      {"lumbar", T::kRigid, "pelvis", "thorax"},
+      {"lumbar", T::kSpherical, "pelvis", "thorax"},
       {"neck", T::kSpherical, "thorax", "head"},
       {"shoulder_l", T::kSpherical, "thorax", "upper_arm_l"},
       {"elbow_l", T::kUniversal, "upper_arm_l", "forearm_l"},

@@ -1,4 +1,5 @@
 #include <humsynth/synth/base/input_error.h>
+#include <humsynth/synth/model/topology.h>
 #include <humsynth/synth/synthetic/performer.h>
 
 #include <Eigen/Geometry>
@@ -342,28 +343,29 @@ void PerformerOptions::Validate() const {
 
 namespace {
 
-// The true skeleton at the reference pose: the default joints at the body's joint centres, with
-// axes drawn for each joint type.
+// The true skeleton at the reference pose: the joints of the paper's topology (the lumbar rigid:
+// the trunk moves as one piece) at the body's joint centres, with axes drawn for each joint type.
 Skeleton TrueSkeleton(const Body& body, const PerformerOptions& options, Random& random) {
   Skeleton truth;
   truth.source = "generated:" + std::string(PerformerMotionName(options.motion)) + ":seed" +
                  std::to_string(options.seed);
   truth.segments = Segments();
+  const Topology paper = PaperTopology();
   for (const JointDef& def : DefaultJoints()) {
     SkeletonJoint joint;
     joint.name = def.name;
-    joint.type = def.type;
+    joint.type = paper.TypeOf(def);
     joint.parent = def.parent;
     joint.child = def.child;
     joint.center = body.joint.at(def.name);
     const std::string side = def.name.substr(def.name.size() - 1);
-    if (def.type == JointType::kSpherical) {
+    if (joint.type == JointType::kSpherical) {
       joint.axes = SphericalAxes(random);
-    } else if (def.type == JointType::kUniversal) {
+    } else if (joint.type == JointType::kUniversal) {
       const std::string distal =
           def.name.rfind("elbow", 0) == 0 ? "wrist_" + side : "ankle_" + side;
       joint.axes = UniversalAxes(random, body.joint.at(distal) - joint.center);
-    } else if (def.type == JointType::kRevolute) {
+    } else if (joint.type == JointType::kRevolute) {
       joint.axes = {TiltedFlexionAxis(random)};
     }
     joint.joint().Validate(1e-9);

@@ -1,7 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <humsynth/synth/synthetic/performer.h>
 #include <humsynth/synth/analysis/topology_comparison.h>
+#include <humsynth/synth/model/topology.h>
+#include <humsynth/synth/synthetic/performer.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -17,7 +18,8 @@ TEST(CompareTopologies, TrueTypeFitsExactlyFewerDofCannotMoreDofNeedNot) {
   options.motion = PerformerMotion::kRom;
   options.frames = 300;
   const Performer p = GeneratePerformer(options);
-  const TopologyComparison c = CompareTopologies(p.true_segments);
+  // The performer's truth is in the paper's topology: the type each joint is given is its true one.
+  const TopologyComparison c = CompareTopologies(p.true_segments, {}, PaperTopology());
   ASSERT_EQ(c.joints.size(), 14u);  // every joint, the rigid lumbar included
   EXPECT_THAT(c.messages, ::testing::IsEmpty());
   for (const JointTopologyComparison& j : c.joints) {

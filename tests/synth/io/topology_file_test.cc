@@ -38,8 +38,11 @@ const JointDef& Lumbar() {
   throw std::logic_error("no lumbar in DefaultJoints()");
 }
 
-TEST(Topology, PapersKeepsTheLumbarRigid) {
-  // docs/file-formats.md: the paper's 13 joints and 27 degrees of freedom.
+TEST(Topology, DefaultFreesTheLumbarAndThePapersKeepsItRigid) {
+  // docs/file-formats.md: the paper's 13 joints and 27 degrees of freedom, plus the lumbar S.
+  EXPECT_EQ(Topology{}.TypeOf(Lumbar()), JointType::kSpherical);
+  EXPECT_EQ(CountOf(Topology{}).joints, 14);
+  EXPECT_EQ(CountOf(Topology{}).dof, 30);
   const Topology paper = PaperTopology();
   EXPECT_EQ(paper.TypeOf(Lumbar()), JointType::kRigid);
   EXPECT_EQ(CountOf(paper).joints, 13);

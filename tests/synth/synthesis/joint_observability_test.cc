@@ -1,10 +1,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <humsynth/synth/framing/segment_fit.h>
+#include <humsynth/synth/model/topology.h>
 #include <humsynth/synth/synthesis/joint_observability.h>
 #include <humsynth/synth/synthesis/joint_synthesis.h>
-#include <humsynth/synth/synthetic/performer.h>
-#include <humsynth/synth/framing/segment_fit.h>
 #include <humsynth/synth/synthesis/skeleton_synthesis.h>
+#include <humsynth/synth/synthetic/performer.h>
 
 #include <algorithm>
 #include <cmath>
@@ -74,7 +75,9 @@ TEST(JointUncertainty, SkeletonCarriesTheNumbersAndStatements) {
   PerformerOptions options;
   options.motion = PerformerMotion::kRom;
   options.frames = 200;
-  const SynthesisResult r = SynthesizeSkeleton(GeneratePerformer(options).true_segments);
+  SynthesisOptions paper;
+  paper.topology = PaperTopology();
+  const SynthesisResult r = SynthesizeSkeleton(GeneratePerformer(options).true_segments, paper);
   EXPECT_FALSE(r.skeleton.find("lumbar")->uncertainty.has_value());  // rigid: nothing to fit
   ASSERT_TRUE(r.skeleton.find("knee_l")->uncertainty.has_value());
   EXPECT_EQ(r.skeleton.find("knee_l")->uncertainty->axes_rad.size(), 2u);
@@ -82,15 +85,17 @@ TEST(JointUncertainty, SkeletonCarriesTheNumbersAndStatements) {
 }
 
 TEST(JointUncertainty, RigidLumbarThatMovesSaysHowToLetItMove) {
-  // The generated performer's trunk is rigid: its lumbar says nothing. Twist the thorax by up to
-  // 12° about the vertical (8.5° rms, a trunk in gait) and the rigid lumbar says so, by name,
-  // with the topology that frees it; the statement's threshold is 3° rms.
+  // The generated performer's trunk is rigid: in the paper's topology its lumbar says nothing.
+  // Twist the thorax by up to 12° about the vertical (8.5° rms, a trunk in gait) and the rigid
+  // lumbar says so, by name, with the topology that frees it; the statement's threshold is 3° rms.
   PerformerOptions options;
   options.motion = PerformerMotion::kWalk;
   options.frames = 240;
   SegmentFrames frames = GeneratePerformer(options).true_segments;
   const auto lumbar_says = [](const SegmentFrames& f) {
-    return Joined(SynthesizeSkeleton(f).skeleton.find("lumbar")->observability);
+    SynthesisOptions paper;
+    paper.topology = PaperTopology();
+    return Joined(SynthesizeSkeleton(f, paper).skeleton.find("lumbar")->observability);
   };
   EXPECT_EQ(lumbar_says(frames), "");
   SegmentTrack& thorax = *std::find_if(frames.segments.begin(), frames.segments.end(),

@@ -6,6 +6,7 @@
 #include <humsynth/synth/io/segments_csv.h>
 #include <humsynth/synth/io/topology_file.h>
 #include <humsynth/synth/math/error_metric.h>
+#include <humsynth/synth/model/topology.h>
 #include <humsynth/synth/synthesis/joint_ik.h>
 #include <humsynth/synth/synthesis/skeleton_synthesis.h>
 #include <humsynth/synth/synthetic/performer.h>
@@ -26,7 +27,11 @@ TEST(SynthesizeSkeleton, WholeNoiseFreePerformer) {
   options.motion = PerformerMotion::kRom;
   options.frames = 300;
   const Performer p = GeneratePerformer(options);
-  const SynthesisResult r = SynthesizeSkeleton(p.true_segments);
+  // The performer's truth is in the paper's topology (its trunk rigid): synthesized in the same,
+  // every joint meets its true one.
+  SynthesisOptions paper;
+  paper.topology = PaperTopology();
+  const SynthesisResult r = SynthesizeSkeleton(p.true_segments, paper);
   ASSERT_EQ(r.skeleton.joints.size(), 14u);
   EXPECT_EQ(r.skeleton.Dof(), 27);
   EXPECT_EQ(r.skeleton.segments.size(), 15u);
@@ -45,6 +50,109 @@ TEST(SynthesizeSkeleton, WholeNoiseFreePerformer) {
   // The root is the captured pelvis frame.
   EXPECT_LE(PositionError(r.trajectory.root[123], p.true_segments.find("pelvis")->pose[123]),
             1e-12);
+}
+
+// The lumbar angles of every frame, from the trajectory (the lumbar's hinges come first).
+std::vector<Eigen::Vector3d> LumbarAngles(const SynthesisResult& r) {
+  EXPECT_EQ(r.trajectory.hinges[0], "lumbar_1");
+  std::vector<Eigen::Vector3d> out;
+  for (int f = 0; f < r.trajectory.FrameCount(); ++f) {
+    out.emplace_back(r.trajectory.Angle(f, 0), r.trajectory.Angle(f, 1), r.trajectory.Angle(f, 2));
+  }
+  return out;
+}
+
+TEST(SynthesizeSkeleton, DefaultFreesTheLumbarAndFindsTheRigidTrunkStill) {
+  PerformerOptions options;
+  options.motion = PerformerMotion::kRom;
+  options.frames = 300;
+  const Performer p = GeneratePerformer(options);
+  ASSERT_EQ(p.truth.find("lumbar")->type, JointType::kRigid);
+  const SynthesisResult r = SynthesizeSkeleton(p.true_segments);
+  ASSERT_EQ(r.skeleton.joints.size(), 14u);
+  EXPECT_EQ(r.skeleton.Dof(), 30);  // the paper's 27 and the lumbar's 3
+  std::vector<std::string> hinges = {"lumbar_1", "lumbar_2", "lumbar_3"};
+  for (const std::string& h : p.truth.HingeNames()) hinges.push_back(h);
+  EXPECT_EQ(r.trajectory.hinges, hinges);
+  const SkeletonJoint& lumbar = *r.skeleton.find("lumbar");
+  EXPECT_EQ(lumbar.type, JointType::kSpherical);
+  // Exact data and a trunk that never bends: every angle is zero, to the 1e-6 rad the exact fits
+  // of this file reach, and the joint says its motion determines nothing.
+  for (const Eigen::Vector3d& theta : LumbarAngles(r)) EXPECT_LE(theta.cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LE(lumbar.error->rotation_rad.max, 1e-6);
+  EXPECT_THAT(lumbar.observability, ::testing::Contains(HasSubstr("barely moved: lumbar")));
+  // The other joints are fitted from their own segments' motion: as in the paper's topology.
+  SynthesisOptions paper;
+  paper.topology = PaperTopology();
+  const SynthesisResult q = SynthesizeSkeleton(p.true_segments, paper);
+  for (const SkeletonJoint& joint : q.skeleton.joints) {
+    if (joint.name == "lumbar") continue;
+    EXPECT_LE((r.skeleton.find(joint.name)->center - joint.center).norm(), 1e-9) << joint.name;
+  }
+  // No true structure to compare the S with: CompareToTruth leaves it out.
+  for (const JointDeviation& d :
+       CompareToTruth(r.skeleton, p.true_segments, p.truth, p.true_segments))
+    EXPECT_NE(d.joint, "lumbar");
+}
+
+TEST(SynthesizeSkeleton, RigidTrunkUnderMarkerNoiseGivesLumbarAnglesAtTheNoiseLevel) {
+  // 1 mm noise turns a 4-marker cluster's frame by ~0.3–0.6° about each axis, the pelvis' and the
+  // thorax's independently, and every angle is measured from the reference frame's own noisy
+  // frames: seeds 1–8 of walk, rom and dance measure 0.37–0.92° rms on the worst lumbar hinge.
+  // 1.5° rms leaves room, and stays below the 3° rms at which a rigid joint's segments count as
+  // turning (ObservabilityThresholds::rigid_motion_rad).
+  PerformerOptions options;
+  options.frames = 600;
+  options.noise_mm = 1.0;
+  const Performer p = GeneratePerformer(options);
+  const SegmentFrames frames = FitSegmentFrames(p.markers, p.marker_set);
+  const std::vector<Eigen::Vector3d> angles = LumbarAngles(SynthesizeSkeleton(frames));
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& theta : angles) sum += theta.cwiseAbs2();
+  const Eigen::Vector3d rms = (sum / static_cast<double>(angles.size())).cwiseSqrt();
+  EXPECT_LE(rms.maxCoeff(), 1.5 * M_PI / 180) << rms.transpose() * 180 / M_PI << " deg";
+}
+
+TEST(SynthesizeSkeleton, DefaultLumbarFollowsATrunkThatTurns) {
+  // The thorax twisted by up to 12° about the vertical through its origin (8.5° rms, a trunk in
+  // gait): the default S lumbar takes the twist, exactly on exact data, where the paper's rigid
+  // one cannot.
+  PerformerOptions options;
+  options.frames = 240;
+  SegmentFrames frames = GeneratePerformer(options).true_segments;
+  ASSERT_EQ(frames.reference_frame, 0);  // where the twist is zero
+  std::vector<double> twist(frames.frame_count);
+  SegmentTrack& thorax = *std::find_if(frames.segments.begin(), frames.segments.end(),
+                                       [](const SegmentTrack& t) { return t.name == "thorax"; });
+  for (std::size_t i = 0; i < thorax.pose.size(); ++i) {
+    twist[i] = 12.0 * M_PI / 180 * std::sin(2.0 * M_PI * static_cast<double>(i) / 120.0);
+    const Eigen::Vector3d origin = thorax.pose[i].translation();
+    thorax.pose[i] = DualQuaterniond::FromTranslation(origin) *
+                     DualQuaterniond::FromRotationTranslation(
+                         Eigen::Quaterniond(Eigen::AngleAxisd(twist[i], Eigen::Vector3d::UnitZ())),
+                         Eigen::Vector3d::Zero()) *
+                     DualQuaterniond::FromTranslation(-origin) * thorax.pose[i];
+  }
+  const SynthesisResult r = SynthesizeSkeleton(frames);
+  const SkeletonJoint& lumbar = *r.skeleton.find("lumbar");
+  EXPECT_LE(lumbar.error->rotation_rad.max, 1e-6);
+  EXPECT_LE(lumbar.error->position_m.max, 1e-6);
+  // The lumbar's turn in every frame is the twist's (a rotation's angle is the same in every frame
+  // it is seen from), to the exact fits' 1e-6 rad.
+  const std::vector<Eigen::Vector3d> angles = LumbarAngles(r);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < angles.size(); ++i) {
+    const Eigen::Quaterniond turn = lumbar.joint().Displacement(angles[i].data()).rotation();
+    const double angle = 2 * std::atan2(turn.vec().norm(), std::abs(turn.w()));
+    EXPECT_NEAR(angle, std::abs(twist[i]), 1e-6) << "frame " << i;
+    sum += angle * angle;
+  }
+  // Two whole periods of the sine: its rms is exactly amplitude / √2.
+  EXPECT_NEAR(std::sqrt(sum / angles.size()), 12.0 / std::sqrt(2.0) * M_PI / 180, 1e-6);
+  SynthesisOptions paper;
+  paper.topology = PaperTopology();
+  EXPECT_GT(SynthesizeSkeleton(frames, paper).skeleton.find("lumbar")->error->rotation_rad.rms,
+            8.0 * M_PI / 180);
 }
 
 WorstDeviations WorstOf(const SynthesisResult& found, const SegmentFrames& frames,
@@ -269,6 +377,7 @@ TEST(SynthesizeSkeleton, FrameSelectionAndRepeatsStayExactOnExactData) {
     SCOPED_TRACE(std::string(FrameSelectionName(c.selection)) + " repeats " +
                  std::to_string(c.repeats));
     SynthesisOptions so;
+    so.topology = PaperTopology();  // the performer's own: every joint has a true centre to meet
     so.frame_selection = c.selection;
     so.max_frames = c.max_frames;
     so.repeats = c.repeats;

@@ -38,7 +38,10 @@ double AxisAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 /// The distance from point `p` to the line through `c` along `g` (any length), metres.
 double LineDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& g);
 
-/// Every joint of `found` that `truth` also has. `found_frames` are the segment frames it was
+/// Every joint of `found` that `truth` also has with the same type: a joint synthesized as another
+/// type has no true structure to be compared with (an S lumbar, the default, where a generated
+/// performer's trunk is rigid: its centre is wherever the fit put it), so it is left out; how
+/// still it was is in its angles and observability. `found_frames` are the segment frames it was
 /// synthesized from and `true_frames` the exact ones of the same capture (same frame count); both
 /// skeletons must share their reference frame. Throws std::invalid_argument otherwise.
 std::vector<JointDeviation> CompareToTruth(const Skeleton& found, const SegmentFrames& found_frames,

@@ -1,6 +1,6 @@
 #pragma once
 
-/// The body of docs/file-formats.md: its 15 segments, their tree, and the paper's default joints.
+/// The body of docs/file-formats.md: its 15 segments, their tree, and the default joints.
 
 #include <humsynth/synth/model/joint_models.h>
 
@@ -30,7 +30,9 @@ struct JointDef {
   std::string child;
 };
 
-/// The paper's 13 joints plus the lumbar (rigid by default), parents before children.
+/// The paper's 13 joints plus the lumbar, parents before children. The lumbar is S: the paper
+/// keeps it rigid (PaperTopology()), but a real trunk bends and twists, and a rigid one costs
+/// 10–60 cm at the head on real captures (docs/file-formats.md).
 const std::vector<JointDef>& DefaultJoints();
 
 }  // namespace humsynth::synth

@@ -4,10 +4,11 @@
 /// studies grown up, the built-in default input, and the ground truth every test compares with.
 ///
 /// A randomly proportioned adult (height 1.55–1.95 m, each segment ±7 %) in the paper's topology
-/// (lumbar rigid), its elbow and knee T axes and wrist and ankle R axes tilted 3–12° away from the
-/// anatomical ideal, moves with human-like joint motion; 4 markers ride on every segment. Optional
-/// white noise, soft-tissue artefact (markers shifted in proportion to the angles of the joint
-/// above their segment) and gaps in runs make it a real capture's stand-in.
+/// (PaperTopology(): the lumbar rigid, where the default synthesizes an S that stays still), its
+/// elbow and knee T axes and wrist and ankle R axes tilted 3–12° away from the anatomical ideal,
+/// moves with human-like joint motion; 4 markers ride on every segment. Optional white noise,
+/// soft-tissue artefact (markers shifted in proportion to the angles of the joint above their
+/// segment) and gaps in runs make it a real capture's stand-in.
 
 #include <humsynth/synth/model/marker_capture.h>
 #include <humsynth/synth/model/marker_set.h>
