@@ -21,6 +21,7 @@ humsynth_add_test(synth_test
     synth/io/markers_csv_test.cc
     synth/io/segments_csv_test.cc
     synth/io/skeleton_json_test.cc
+    synth/io/topology_file_test.cc
     synth/io/trajectory_csv_test.cc
     synth/math/autodiff_test.cc
     synth/math/dual_quaternion_test.cc

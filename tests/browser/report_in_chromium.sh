@@ -81,8 +81,8 @@ svgs=$(grep -o '<svg ' "$work/dom.html" | wc -l)
 [ "$svgs" -eq 13 ]
 check $? "the DOM holds the 13 SVG plots (got $svgs)"
 paths=$(grep -o 'class="series"' "$work/dom.html" | wc -l)
-[ "$paths" -ge 39 ]
-check $? "the plots hold their lines: $paths of at least 2 x (5 chains + markers) + 27 hinges"
+[ "$paths" -ge 42 ]
+check $? "the plots hold their lines: $paths of at least 2 x (5 chains + markers) + 30 hinges (the paper's 27, the lumbar's 3)"
 for heading in "Capture" "Summary per chain" "Skeleton" "Tracking error over time" \
     "Hinge angles over time" "Joint torques"; do
   grep -q "<h2>$heading</h2>" "$work/dom.html"
