@@ -7,6 +7,7 @@ void SynthCommandLine::ApplyTo(SynthOptions& synth) const {
   synth.joint.loss = synth::ParseRobustLoss(loss, "--loss");
   synth.joint.solver = synth::ParseJointSolver(solver, "--solver");
   synth.frame_selection = synth::ParseFrameSelection(frames_used, "--frames-used");
+  synth.angles = synth::ParseAngleSource(angles, "--angles");
   synth.refine = refine == "on";
 }
 
@@ -26,8 +27,11 @@ void AddSynthOptions(CLI::App& command, SynthOptions& synth, SynthCommandLine& l
                   "the reference configuration (default: the first frame in which every "
                   "segment is tracked)")
       ->check(CLI::NonNegativeNumber);
-  command.add_option("--topology", synth.topology,
-                     "a humsynth.topology/1 file setting joint types (R, T, S, rigid)");
+  command
+      .add_option("--topology", synth.topology,
+                  "paper (the paper's joints exactly: the lumbar rigid), default (the lumbar "
+                  "S), or a humsynth.topology/1 file setting joint types (R, T, S, rigid)")
+      ->type_name("paper|FILE");
   command
       .add_option("--translation-scale", synth.joint.translation_scale_m,
                   "weigh the translation part of the error by 1/L metres (0: the paper's "
@@ -53,6 +57,13 @@ void AddSynthOptions(CLI::App& command, SynthOptions& synth, SynthCommandLine& l
   command
       .add_option("--repeats", synth.repeats,
                   "the paper's repeated synthesis: average over N interleaved subsets")
+      ->capture_default_str();
+  command
+      .add_option("--angles", line.angles,
+                  "the trajectory's angles: markers (the whole-body fit on the captured "
+                  "markers) or segments (each joint on its two segment frames, the paper's); "
+                  "captures without markers always use segments")
+      ->check(CLI::IsMember({"markers", "segments"}))
       ->capture_default_str();
   command
       .add_option("--refine", line.refine,

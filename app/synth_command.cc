@@ -4,6 +4,7 @@
 #include <humsynth/synth/analysis/topology_comparison.h>
 #include <humsynth/synth/base/atomic_file.h>
 #include <humsynth/synth/capture/capture_reader.h>
+#include <humsynth/synth/io/markers_csv.h>
 #include <humsynth/synth/io/segments_csv.h>
 #include <humsynth/synth/io/skeleton_json.h>
 #include <humsynth/synth/io/topology_file.h>
@@ -85,6 +86,9 @@ synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostre
 
 SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log) {
   options.avatar.Validate();  // before minutes of synthesis, not after
+  // Before the capture is read, too: a mistyped name is said at once.
+  const synth::Topology topology =
+      options.topology.empty() ? synth::Topology{} : synth::TopologyFromOption(options.topology);
   SynthRun run;
   run.frames = LoadSegmentFrames(options.capture, log, &run.facts);
   if (!options.capture.display_path.empty()) run.frames.source = options.capture.display_path;
@@ -94,8 +98,9 @@ SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& 
   synthesis.frame_selection = options.frame_selection;
   synthesis.max_frames = options.max_frames;
   synthesis.repeats = options.repeats;
+  synthesis.angles = options.angles;
   synthesis.refine = options.refine;
-  if (!options.topology.empty()) synthesis.topology = synth::ReadTopology(options.topology);
+  synthesis.topology = topology;
   run.result = synth::SynthesizeSkeleton(frames, synthesis);
   const synth::SynthesisResult& result = run.result;
   for (const std::string& message : result.messages) log << "synthesis: " << message << "\n";
@@ -105,6 +110,11 @@ SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& 
   synth::WriteSkeleton((dir / "skeleton.json").string(), result.skeleton);
   synth::WriteTrajectory((dir / "trajectory.csv").string(), result.trajectory);
   synth::WriteSegmentFrames((dir / "segments.csv").string(), frames);
+  // The captured markers the replay's marker error compares with, for `replay DIR`.
+  const bool markers = !result.skeleton.markers.empty();
+  if (markers) {
+    synth::WriteMarkersCsv((dir / "markers.csv").string(), frames.markers, result.skeleton.markers);
+  }
   run.avatar_mjcf = mjcf_export::AvatarToMjcf(result.skeleton, options.avatar);
   synth::WriteFileAtomically((dir / "avatar.xml").string(), run.avatar_mjcf);
   run.scene_mjcf = mjcf_export::SceneMjcf("avatar.xml");
@@ -126,9 +136,10 @@ SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& 
   }
   std::snprintf(line, sizeof line,
                 "%d joints, %d hinges, %d frames in %.3f s; wrote "
-                "%s/{skeleton.json,trajectory.csv,segments.csv,avatar.xml,scene.xml}\n",
+                "%s/{skeleton.json,trajectory.csv,segments.csv,%savatar.xml,scene.xml}\n",
                 static_cast<int>(result.skeleton.joints.size()), result.skeleton.Dof(),
-                frames.frame_count, result.seconds, options.output.c_str());
+                frames.frame_count, result.seconds, options.output.c_str(),
+                markers ? "markers.csv," : "");
   out << line;
   LogObservability(result.skeleton, log);
 

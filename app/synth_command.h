@@ -39,11 +39,12 @@ synth::SegmentFrames LoadSegmentFrames(const CaptureOptions& options, std::ostre
 
 struct SynthOptions {
   CaptureOptions capture;
-  std::string topology;  ///< topology file; empty: the paper's
+  std::string topology;  ///< `paper`, `default` or a topology file; empty: the default
   synth::JointSynthesisOptions joint;
   synth::FrameSelection frame_selection = synth::FrameSelection::kAll;
   int max_frames = 0;
   int repeats = 1;
+  synth::AngleSource angles = synth::AngleSource::kMarkers;
   bool refine = true;  ///< --refine: the skeleton refined on the markers after synthesis
   std::string output;
   mjcf_export::AvatarOptions avatar;  ///< --mass
@@ -64,8 +65,9 @@ struct SynthRun {
   std::string scene_mjcf;   ///< the text of scene.xml, which includes avatar.xml
 };
 
-/// `humsynth synth`: writes skeleton.json, trajectory.csv, segments.csv, avatar.xml (the MJCF
-/// avatar) and scene.xml (the avatar on a floor, for `mujoco-simulate`) into the output folder
+/// `humsynth synth`: writes skeleton.json, trajectory.csv, segments.csv, markers.csv (when the
+/// skeleton carries markers), avatar.xml (the MJCF avatar) and scene.xml (the avatar on a floor,
+/// for `mujoco-simulate`) into the output folder
 /// and prints a per-joint summary to `out`; notes, each joint's uncertainty and what its motion
 /// could not determine to `log`. With `compare_topologies` also topologies.json and its table.
 SynthRun RunSynth(const SynthOptions& options, std::ostream& out, std::ostream& log);

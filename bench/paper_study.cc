@@ -16,6 +16,7 @@
 #include <humsynth/synth/framing/segment_fit.h>
 #include <humsynth/synth/math/error_metric.h>
 #include <humsynth/synth/model/body_model.h>
+#include <humsynth/synth/model/topology.h>
 #include <humsynth/synth/synthesis/joint_estimate.h>
 #include <humsynth/synth/synthesis/joint_synthesis.h>
 #include <humsynth/synth/synthesis/skeleton_synthesis.h>
@@ -161,11 +162,13 @@ CaseResult Analyse(const std::string& name, bool real, const hs::SegmentFrames& 
   CaseResult out;
   out.name = name;
   out.real = real;
-  // The paper's method: every joint from its two segments' frames, without the refinement on
-  // the markers that follows it by default.
-  hs::SynthesisOptions per_joint;
-  per_joint.refine = false;
-  const hs::SynthesisResult result = hs::SynthesizeSkeleton(frames, per_joint);
+  // The paper's topology exactly (its lumbar rigid), as the study compares with its figures, and
+  // its method: every joint from its two segments' frames, without the refinement on the markers
+  // that follows it by default.
+  hs::SynthesisOptions options;
+  options.topology = hs::PaperTopology();
+  options.refine = false;
+  const hs::SynthesisResult result = hs::SynthesizeSkeleton(frames, options);
   for (std::size_t i = 0; i < result.skeleton.joints.size(); ++i) {
     const hs::SkeletonJoint& j = result.skeleton.joints[i];
     const hs::JointSolution& s = result.solutions[i];
@@ -690,8 +693,10 @@ int main(int argc, char** argv) {
   Report report;
   report.Text("# humsynth: the paper's study (Sect. V, Fig. 6 and 7) reproduced\n");
   report.Text(
-      "Whole skeleton per case: SynthesizeSkeleton with default options but no refinement on "
-      "the markers (hierarchical, Ceres LM per joint, local origin, paper's metric). 'mean eps' = the paper's 8-component error "
+      "Whole skeleton per case: SynthesizeSkeleton in the paper's topology (--topology paper: the "
+      "lumbar rigid) and without refinement on the markers, otherwise default options "
+      "(hierarchical, Ceres LM per joint, local origin, paper's metric). 'mean eps' = the "
+      "paper's 8-component error "
       "averaged over frames; pos/rot = RMS over frames at the child segment's origin; ms/joint = "
       "SolveJoint's time (structure and all frames' angles), one core.");
   const std::vector<CaseResult> cases = RunCases(options, report);

@@ -18,8 +18,10 @@ humsynth_add_test(synth_test
     synth/capture/trc_test.cc
     synth/framing/segment_fit_test.cc
     synth/framing/shared_segment_frames_test.cc
+    synth/io/markers_csv_test.cc
     synth/io/segments_csv_test.cc
     synth/io/skeleton_json_test.cc
+    synth/io/topology_file_test.cc
     synth/io/trajectory_csv_test.cc
     synth/math/autodiff_test.cc
     synth/math/dual_quaternion_test.cc
@@ -37,6 +39,7 @@ humsynth_add_test(synth_test
     synth/synthesis/skeleton_refinement_test.cc
     synth/synthesis/skeleton_synthesis_test.cc
     synth/synthesis/marker_placement_test.cc
+    synth/synthesis/marker_ik_test.cc
     synth/synthetic/performer_test.cc
   LIBS humsynth::synth humsynth_test_support Ceres::ceres nlohmann_json::nlohmann_json)
 # joint_residual_test and convergence_callback_test are white-box tests of the synthesis' internals

@@ -286,9 +286,10 @@ std::vector<DualQuaterniond> WorldMotion(const SegmentFrames& frames, const Skel
 // per-joint synthesis found the joint uncertain by (JointUncertainty). Both estimate one joint;
 // where the model fits the markers they differ by a few σ (on the generated performer, with
 // soft-tissue artefact too, at most 5σ for centres and 12σ for axes: 9 mm and 8°). Real
-// captures the model does not fit (a rigid lumbar on a bending trunk, a shoulder girdle that
-// moves, markers on soft tissue) let the bundle buy a better marker fit with moves of 16–200σ,
-// centres 4–15 cm and axes 16–140°, which no joint makes. A move counts when it passes both 10σ and an
+// captures the model does not fit (a trunk or shoulder girdle that bends where the model has
+// one joint, markers on soft tissue, limbs a trial leaves unmoved) let the bundle buy a slightly
+// better marker fit with moves of 16–220σ, centres 4–19 cm and axes 16–140°, which no joint
+// makes. A move counts when it passes both 10σ and an
 // absolute 20 mm (a centre, or an R axis line across its axis) or 15° (an axis).
 std::string ImplausibleMove(const Skeleton& synthesized, const Skeleton& refined) {
   constexpr double kSigmas = 10.0, kCentreM = 0.02, kAxisRad = 15.0 * M_PI / 180.0;
@@ -393,6 +394,51 @@ bool RefineOnMarkers(const SegmentFrames& frames, const SynthesisOptions& option
   return true;
 }
 
+// The trajectory from the whole-body marker fit, started from the segment-frame one, and the
+// hinge ranges the avatar limits its joints to from it.
+void FitAnglesToMarkers(const SegmentFrames& frames, const SynthesisOptions& options,
+                        SynthesisResult& out) {
+  MarkerIkResult fit =
+      SolveMarkerIk(out.skeleton, frames.markers, out.trajectory, options.marker_fit);
+  out.trajectory = std::move(fit.trajectory);
+  fit.trajectory = {};
+  const std::size_t h = out.trajectory.hinges.size();
+  std::size_t column = 0;
+  for (SkeletonJoint& joint : out.skeleton.joints) {
+    const int dof = DegreesOfFreedom(joint.type);
+    std::vector<double> angles;
+    angles.reserve(out.trajectory.time_s.size() * dof);
+    for (int f = 0; f < out.trajectory.FrameCount(); ++f) {
+      for (int k = 0; k < dof; ++k) angles.push_back(out.trajectory.angles[f * h + column + k]);
+    }
+    joint.hinge_ranges = ObservedRanges(joint.joint(), angles);
+    column += dof;
+  }
+  std::vector<double> rms;
+  int worst = -1;
+  for (std::size_t f = 0; f < fit.rms_m.size(); ++f) {
+    if (std::isnan(fit.rms_m[f])) continue;
+    rms.push_back(fit.rms_m[f]);
+    if (worst < 0 || fit.rms_m[f] > fit.rms_m[worst]) worst = static_cast<int>(f);
+  }
+  if (!rms.empty()) {
+    std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "marker fit: %zu markers, per-frame rms median %.1f mm, worst %.1f mm at frame "
+                  "%d; %d Gauss-Newton steps",
+                  out.skeleton.markers.size(), 1e3 * rms[rms.size() / 2],
+                  1e3 * fit.rms_m[worst], worst, fit.iterations);
+    out.messages.push_back(line);
+  }
+  for (std::string& message : fit.messages) out.messages.push_back(std::move(message));
+  fit.messages.clear();
+  out.marker_fit = std::move(fit);
+}
+
+constexpr internal::EnumWords<AngleSource, 2> kAngleSourceWords = {
+    {{AngleSource::kMarkers, "markers"}, {AngleSource::kSegments, "segments"}}};
+
 constexpr internal::EnumWords<FrameSelection, 3> kFrameSelectionWords = {
     {{FrameSelection::kAll, "all"},
      {FrameSelection::kEven, "even"},
@@ -408,6 +454,14 @@ FrameSelection ParseFrameSelection(std::string_view name, std::string_view where
   return internal::ValueOf(name, where, kFrameSelectionWords);
 }
 
+std::string_view AngleSourceName(AngleSource source) {
+  return internal::WordOf(source, kAngleSourceWords);
+}
+
+AngleSource ParseAngleSource(std::string_view name, std::string_view where) {
+  return internal::ValueOf(name, where, kAngleSourceWords);
+}
+
 void SynthesisOptions::Validate() const {
   joint.Validate();
   if (max_frames < 0 ||
@@ -421,6 +475,7 @@ void SynthesisOptions::Validate() const {
     refinement.frames = refine_frames;
     refinement.Validate();
   }
+  marker_fit.Validate();
 }
 
 SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisOptions& options) {
@@ -545,6 +600,9 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
   const bool refine = options.refine && !skeleton.markers.empty();
   if (!(refine && RefineOnMarkers(frames, options, offsets, out))) {
     out.messages.insert(out.messages.end(), notes.begin(), notes.end());
+  }
+  if (options.angles == AngleSource::kMarkers && !skeleton.markers.empty()) {
+    FitAnglesToMarkers(frames, options, out);
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -3,6 +3,7 @@
 #include <humsynth/synth/capture/capture_reader.h>
 #include <humsynth/synth/framing/segment_fit.h>
 #include <humsynth/synth/model/skeleton_kinematics.h>
+#include <humsynth/synth/model/topology.h>
 #include <humsynth/synth/synthesis/skeleton_refinement.h>
 #include <humsynth/synth/synthesis/skeleton_synthesis.h>
 #include <humsynth/synth/synthetic/performer.h>
@@ -225,8 +226,11 @@ Capture Generate(PerformerMotion motion, int frames, double noise_mm, double sta
   return c;
 }
 
+// In the performer's own topology (the paper's, its trunk rigid), so every joint has a true one
+// to meet.
 SynthesisResult Synthesize(const SegmentFrames& frames, bool refine, int refine_frames = 300) {
   SynthesisOptions options;
+  options.topology = PaperTopology();
   options.refine = refine;
   options.refine_frames = refine_frames;
   return SynthesizeSkeleton(frames, options);
@@ -501,13 +505,18 @@ TEST(RefinementOptions, RejectsTooFewFramesAndBadWeights) {
 TEST(SynthesizeSkeleton, KeepsSynthesisWhereTheRefinementWouldMoveAJointBeyondBelief) {
   HUMSYNTH_REQUIRE_SHARED_MOCAP();
   HUMSYNTH_SKIP_UNDER_SANITIZERS();
-  // A real gait capture: the trunk bends where the model's lumbar is rigid, and the bundle would
-  // buy a better marker fit (6.7 → 4.7 mm rms) by moving the neck 9 cm, 58× the σ synthesis
-  // found it to. Such a structure is not the performer's: synthesis stands, and says why.
+  // A real gait capture in the paper's topology: the trunk bends where its lumbar is rigid, and
+  // the bundle would buy a better marker fit (6.7 → 4.7 mm rms) by moving the neck 9 cm, 58× the
+  // σ synthesis found it to. Such a structure is not the performer's: synthesis stands, and says
+  // why.
   const std::string path = (testing::SharedDir() / "mocap/qualisys_gait/Qualisys.c3d").string();
   const SegmentFrames frames = ReadCapture(path).frames;
-  const SynthesisResult alone = Synthesize(frames, false);
-  const SynthesisResult refined = Synthesize(frames, true);
+  SynthesisOptions options;
+  options.topology = PaperTopology();
+  options.refine = false;
+  const SynthesisResult alone = SynthesizeSkeleton(frames, options);
+  options.refine = true;
+  const SynthesisResult refined = SynthesizeSkeleton(frames, options);
   int refused = 0;
   for (const std::string& m : refined.messages) {
     refused += m.rfind("refinement not taken: ", 0) == 0;

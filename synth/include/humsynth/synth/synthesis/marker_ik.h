@@ -11,8 +11,11 @@
 /// - a missing marker is simply absent;
 /// - every hinge is pulled weakly towards its value in the previous frame, so a segment with
 ///   fewer than three visible markers is held by its joints instead of drifting;
-/// - hinge angles stay inside the range synthesis observed, widened by `range_margin_rad`;
-/// - each frame starts from the previous one (angles continuous, never a 2π wrap).
+/// - hinge angles stay inside the range synthesis observed, widened by `range_margin_rad` (a range
+///   a turn wide or more, from angles that wrapped, limits nothing);
+/// - each frame starts from the previous one, so angles are continuous; a pose taken from `start`
+///   is first moved by whole turns per hinge to the branch of the frames before (or of the range),
+///   so the series never steps by 2π.
 
 #include <humsynth/synth/model/skeleton.h>
 #include <humsynth/synth/model/trajectory.h>
@@ -32,12 +35,14 @@ struct MarkerIkOptions {
   /// Weight of the pull towards the previous frame's angles, as metres of marker distance per
   /// radian: small against any marker that sees the hinge, enough to hold one none does.
   double hold_m_per_rad = 1e-3;
-  /// Added on both sides of each hinge's observed range (SkeletonJoint::hinge_ranges).
-  double range_margin_rad = 0.2;
+  /// Added on both sides of each hinge's observed range (SkeletonJoint::hinge_ranges). That range
+  /// comes from the segment frames, whose decomposition into angles can differ from the whole-body
+  /// fit's near an S joint's gimbal lock: a narrow margin holds a hinge at its limit there.
+  double range_margin_rad = 0.5;
   /// Gauss–Newton steps per frame at most; a frame stops earlier once a step moves every marker
   /// by less than `tolerance_m`.
   int max_iterations = 12;
-  double tolerance_m = 1e-7;
+  double tolerance_m = 1e-4;
 
   /// Throws InputError naming the bad option.
   void Validate() const;
@@ -48,11 +53,12 @@ struct MarkerIkResult {
   /// trajectory.csv holds it) and the angles of every frame.
   Trajectory trajectory;
   /// Per frame: rms distance between the model's and the captured markers over the markers
-  /// visible there (NaN where none is), metres.
+  /// visible there, metres; NaN where none is and in held frames (not fitted).
   std::vector<double> rms_m;
   /// Per Skeleton::markers entry: samples farther than reject_m after the fit.
   std::vector<int> rejected;
-  /// Frames with too few visible markers to fit, which kept the previous frame's pose.
+  /// Frames with too few visible markers to fit, which kept the previous frame's angles and
+  /// orientation, the root only moved by the visible markers' mean miss.
   int held_frames = 0;
   int iterations = 0;  ///< Gauss–Newton steps over all frames
   /// Plain words: markers rejected and how often, frames held.
