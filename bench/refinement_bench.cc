@@ -27,9 +27,12 @@ struct Capture {
   hs::SynthesisResult synthesis;
 };
 
+// The per-joint synthesis and its segment-frame trajectory, what SynthesizeSkeleton hands the
+// refinement: neither refined nor fitted to the markers afterwards.
 hs::SynthesisOptions PerJointOnly() {
   hs::SynthesisOptions options;
   options.refine = false;
+  options.angles = hs::AngleSource::kSegments;
   return options;
 }
 

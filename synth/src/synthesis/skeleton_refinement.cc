@@ -46,6 +46,7 @@ struct Unknowns {
   std::vector<int> segment_markers;         // per segment: how many
   std::vector<double> joints;               // per joint: its block (JointBlockSize)
   std::vector<int> joint_offset;            // per joint: where its block starts, −1 for rigid
+  std::vector<bool> held;                   // per joint: its block stays as it starts
 
   double* Root(int k) { return &poses[std::size_t(k) * block]; }
   double* Limb(int k, int limb) { return Root(k) + 6 + limb_start[limb]; }
@@ -141,8 +142,17 @@ void StartFrames(const SkeletonKinematics& kinematics, const WorldMarkers& marke
   }
 }
 
+// Whether the start's observed hinge ranges leave a joint's structure undetermined.
+bool Undetermined(const SkeletonJoint& joint, const RefinementOptions& options) {
+  if (joint.hinge_ranges.empty()) return false;
+  double widest = 0.0;
+  for (const HingeRange& r : joint.hinge_ranges) widest = std::max(widest, r.max - r.min);
+  return widest < options.least_range_rad;
+}
+
 void StartStructure(const Skeleton& start, const RefinementModel& model,
-                    const std::vector<TrackedMarker>& tracked, Unknowns& x) {
+                    const std::vector<TrackedMarker>& tracked, const RefinementOptions& options,
+                    Unknowns& x) {
   x.segment_markers.assign(model.SegmentCount(), 0);
   for (const TrackedMarker& m : tracked) ++x.segment_markers[m.segment];
   for (int s = 0; s < model.SegmentCount(); ++s) {
@@ -157,6 +167,7 @@ void StartStructure(const Skeleton& start, const RefinementModel& model,
     const RefinementModel::Link& link = model.link(j);
     const int size = JointBlockSize(link.type);
     x.joint_offset.push_back(size ? static_cast<int>(x.joints.size()) : -1);
+    x.held.push_back(size > 0 && Undetermined(start.joints[j], options));
     if (!size) continue;
     x.joints.insert(x.joints.end(), link.centre.data(), link.centre.data() + 3);
     if (size == 6) x.joints.insert(x.joints.end(), {0.0, 0.0, 0.0});
@@ -270,6 +281,7 @@ void Finish(const Skeleton& start, const SkeletonKinematics& kinematics,
     JointRefinement moved;
     moved.joint = joint.name;
     moved.type = joint.type;
+    moved.held = x.held[j];
     moved.centre_moved_m = joint.type == JointType::kRevolute
                                ? (before.center - joint.center).cross(joint.axes[0]).norm()
                                : (before.center - joint.center).norm();
@@ -346,7 +358,7 @@ void SolveBundle(const RefinementModel& model, const WorldMarkers& markers,
       if (x.segment_markers[s]) set(x.Markers(s));
     }
     for (int j = 0; j < model.JointCount(); ++j) {
-      if (x.joint_offset[j] >= 0) set(x.Joint(j));
+      if (x.joint_offset[j] >= 0 && !(x.held[j] && !hold)) set(x.Joint(j));
     }
   };
   ceres::Solver::Summary summary;
@@ -365,6 +377,12 @@ void SolveBundle(const RefinementModel& model, const WorldMarkers& markers,
 void Describe(RefinementResult& out) {
   constexpr double kDegree = M_PI / 180.0;
   for (const JointRefinement& j : out.joints) {
+    if (j.held) {
+      out.messages.push_back(j.joint +
+                             ": held as synthesis found it: its hinges barely moved, which "
+                             "determines neither its centre nor its axes");
+      continue;
+    }
     char line[200];
     int n = std::snprintf(line, sizeof line, "%s: refined on the markers: %s moved %.2f mm",
                           j.joint.c_str(), j.type == JointType::kRevolute ? "axis line" : "centre",
@@ -397,6 +415,10 @@ void RefinementOptions::Validate() const {
   if (!(prior_m_per_unit > 0)) {
     throw InputError("the refinement's prior weight must be positive, got " +
                      std::to_string(prior_m_per_unit));
+  }
+  if (!(least_range_rad >= 0)) {
+    throw InputError("the refinement's least hinge range must not be negative, got " +
+                     std::to_string(least_range_rad));
   }
   if (max_iterations < 1) {
     throw InputError("the refinement's iterations must be at least 1, got " +
@@ -431,7 +453,7 @@ RefinementResult RefineSkeleton(const Skeleton& start, const WorldMarkers& marke
         "with a known pose");
     return out;
   }
-  StartStructure(start, model, tracked, x);
+  StartStructure(start, model, tracked, options, x);
   if (x.pinned < 0) {
     out.messages.push_back(
         "refinement: the reference frame's pose is not known, so the refined structure's place "

@@ -494,6 +494,9 @@ TEST(RefinementOptions, RejectsTooFewFramesAndBadWeights) {
   options = RefinementOptions{};
   options.max_iterations = 0;
   EXPECT_TRUE(testing::ThrowsInputErrorWith([&] { options.Validate(); }, {"iterations"}));
+  options = RefinementOptions{};
+  options.least_range_rad = -0.1;
+  EXPECT_TRUE(testing::ThrowsInputErrorWith([&] { options.Validate(); }, {"range"}));
   // Before minutes of synthesis, not after.
   SynthesisOptions synthesis;
   synthesis.refine_frames = 3;
@@ -528,6 +531,31 @@ TEST(SynthesizeSkeleton, KeepsSynthesisWhereTheRefinementWouldMoveAJointBeyondBe
     EXPECT_EQ(refined.skeleton.joints[k].center, alone.skeleton.joints[k].center);
   }
   EXPECT_EQ(refined.trajectory.angles, alone.trajectory.angles);
+}
+
+TEST(SynthesizeSkeleton, HoldsAJointItsMotionDoesNotDetermine) {
+  HUMSYNTH_SKIP_UNDER_SANITIZERS();
+  // The default topology frees the lumbar (S), which on the performer, rigid there, never turns
+  // beyond the frames' noise: nothing locates its centre, which the bundle would otherwise move
+  // by decimetres to fit that noise. Held, it stays as synthesis found it, and the rest refines.
+  const Capture c = Generate(PerformerMotion::kWalk, 600, 1.0, 0.0);
+  SynthesisOptions options;
+  options.refine = false;
+  const SynthesisResult alone = SynthesizeSkeleton(c.frames, options);
+  options.refine = true;
+  const SynthesisResult refined = SynthesizeSkeleton(c.frames, options);
+  const SkeletonJoint* lumbar = refined.skeleton.find("lumbar");
+  ASSERT_NE(lumbar, nullptr);
+  ASSERT_EQ(lumbar->type, JointType::kSpherical);
+  EXPECT_EQ(lumbar->center, alone.skeleton.find("lumbar")->center);
+  int held = 0, refused = 0;
+  for (const std::string& m : refined.messages) {
+    held += m.rfind("lumbar: held as synthesis found it", 0) == 0;
+    refused += m.rfind("refinement not taken", 0) == 0;
+  }
+  EXPECT_EQ(held, 1);
+  EXPECT_EQ(refused, 0);
+  EXPECT_NE(refined.skeleton.find("knee_l")->center, alone.skeleton.find("knee_l")->center);
 }
 
 }  // namespace

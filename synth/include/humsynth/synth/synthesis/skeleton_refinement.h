@@ -46,6 +46,11 @@ struct RefinementOptions {
   /// walk's elbow axes), where LM creeps by fractions of their σ a step; soft-tissue artefact
   /// takes a few more.
   int max_iterations = 10;
+  /// A joint whose every hinge's observed range (SkeletonJoint::hinge_ranges) is under this
+  /// stays as the start has it: so little motion determines neither its axes (the observability
+  /// statements' own 5°, joint_observability.h) nor its centre, which left free wanders off by
+  /// decimetres to fit the markers' noise (a still S lumbar, 12 cm).
+  double least_range_rad = 5.0 * 3.14159265358979323846 / 180.0;
 
   /// Throws InputError naming the bad option.
   void Validate() const;
@@ -55,6 +60,7 @@ struct RefinementOptions {
 struct JointRefinement {
   std::string joint;
   JointType type = JointType::kRigid;
+  bool held = false;  ///< kept as it started (RefinementOptions::least_range_rad)
   /// S and T: centre to centre; R: the start centre's distance from the refined axis line (where
   /// along its axis an R joint's centre lies is not observable). Metres.
   double centre_moved_m = 0.0;
