@@ -212,8 +212,9 @@ Trajectory FillTrajectory(const SegmentFrames& frames, const Skeleton& skeleton,
 // averaged over the frames the refinement fitted, with D_s its refined poses. Synthesis' K_s
 // came from its own structure: kept beside the refined one, the model's segment frames follow
 // the captured ones less closely over every frame of the capture, not only those refined on (on
-// generated walk, dance and rom, seeds 1–2, 1,200 frames: 0.05–0.7 mm rms further at 1 mm
-// noise, 0.5–1.2 mm with 5 mm/rad of soft-tissue artefact).
+// generated walk, dance and rom, seeds 1–2, 1,200 frames, each joint's angles from its segment
+// frames: 0.05–0.7 mm rms further at 1 mm noise, 0.5–1.2 mm with 5 mm/rad of soft-tissue
+// artefact).
 std::map<std::string, DualQuaterniond> RefitReferenceFrames(const SegmentFrames& frames,
                                                             const RefinementResult& refined) {
   const Skeleton& skeleton = refined.skeleton;
