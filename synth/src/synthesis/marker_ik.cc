@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -29,7 +30,6 @@ struct ModelMarker {
 constexpr int kMaxUnknowns = 6 + 3 * 14;
 using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
 using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
-
 
 // One frame's unknowns: the root body's displacement and the hinge angles.
 struct Pose {
@@ -132,8 +132,12 @@ class FrameFit {
       for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
         damped_ = normal_;
         damped_.diagonal() += lambda * (normal_.diagonal().array() + 1e-9).matrix();
-        ldlt_.compute(damped_);
-        step_ = -ldlt_.solve(gradient_);
+        llt_.compute(damped_);
+        if (llt_.info() != Eigen::Success) {
+          lambda *= 10.0;
+          continue;
+        }
+        step_ = -llt_.solve(gradient_);
         const Vector& step = step_;
         Pose& next = next_;
         next.root = SkeletonKinematics::StepRoot(pose.root, step.head<3>(), step.segment<3>(3),
@@ -141,16 +145,21 @@ class FrameFit {
         next.angles = pose.angles;
         for (int k = 0; k < h; ++k) next.angles[k] += step[6 + k];
         Clamp(next.angles);
-        const double next_cost = Cost(frame, hold, next);
         ++steps;
+        // A body's size is about a metre, so radians move markers by about as many metres. A
+        // step under the tolerance is taken unchecked: whatever it changes of the cost is below
+        // what the fit is asked to resolve.
+        const double moved = step.norm();
+        if (moved < options_.tolerance_m) {
+          std::swap(pose, next);
+          return steps;
+        }
+        const double next_cost = Cost(frame, hold, next);
         if (next_cost <= cost) {
-          // A body's size is about a metre, so radians move markers by about as many metres.
-          const double moved = step.norm();
           std::swap(pose, next);
           cost = next_cost;
           lambda = std::max(lambda * 0.1, 1e-9);
           accepted = true;
-          if (moved < options_.tolerance_m) return steps;
         } else {
           lambda *= 10.0;
         }
@@ -211,47 +220,72 @@ class FrameFit {
   }
 
   // Gauss–Newton normal equations of the Cauchy loss by iterative reweighting: each marker's
-  // rows weighted by ρ'(d²) = 1 / (1 + d²/s²). A marker moves with the root and the hinges of its
-  // own chain only (at most 15 of the unknowns), so its rows are added column pair by column
-  // pair into the upper triangle: a fraction of the work of one dense product over all rows.
+  // rows weighted by ρ'(d²) = 1 / (1 + d²/s²). Every marker moves with the root, whose columns
+  // at a marker p are e_c and e_c × a (a = p − pivot): their block needs only the weighted
+  // moments Σw, Σw·a and Σw·a·aᵀ, summed once over all markers. A hinge's column is u × (p − q);
+  // a marker moves with the hinges of its own chain only (at most 9 of the 33 unknowns), so those
+  // rows are added pair by pair into the upper triangle of a fixed-stride accumulator.
   // state_ must be `pose`'s: Minimize only calls this right after Cost posed it.
   void BuildNormalEquations(int frame, const std::vector<double>& hold, const Pose& pose) {
-    normal_.setZero();
+    const int unknowns = static_cast<int>(normal_.rows());
+    accumulator_.topLeftCorner(unknowns, unknowns).setZero();
     gradient_.setZero();
     const double s2 = scale2_;
     const Eigen::Vector3d pivot = pose.root.translation;
+    double weight = 0.0;
+    Eigen::Vector3d moment = Eigen::Vector3d::Zero(), pull = Eigen::Vector3d::Zero(),
+                    twist = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
     for (const ModelMarker& m : model_) {
       if (!markers_.Visible(frame, m.column)) continue;
       const Eigen::Vector3d p = state_.segments[m.segment](m.reference);
       const Eigen::Vector3d r = p - markers_.position(frame, m.column);
       const double w = 1.0 / (1.0 + r.squaredNorm() / s2);
-      const std::vector<int>& hinges = kinematics_.HingesMoving(m.segment);
-      const int n = 6 + static_cast<int>(hinges.size());
-      columns_.resize(n);
-      index_.resize(n);
       const Eigen::Vector3d a = p - pivot;
-      for (int c = 0; c < 3; ++c) {
-        columns_[c] = Eigen::Vector3d::Unit(c);
-        columns_[3 + c] = Eigen::Vector3d::Unit(c).cross(a);  // ω_c × (p − pivot)
-        index_[c] = c;
-        index_[3 + c] = 3 + c;
-      }
-      for (int c = 6; c < n; ++c) {
-        const int hinge = hinges[c - 6];
+      const Eigen::Vector3d wa = w * a;
+      weight += w;
+      moment += wa;
+      spread.noalias() += wa * a.transpose();
+      pull += w * r;
+      twist += wa.cross(r);
+      const std::vector<int>& hinges = kinematics_.HingesMoving(m.segment);
+      const int k = static_cast<int>(hinges.size());
+      for (int c = 0; c < k; ++c) {
+        const int hinge = hinges[c];
         columns_[c] = state_.hinge_axes[hinge].cross(p - state_.hinge_points[hinge]);
-        index_[c] = 6 + hinge;
       }
-      for (int c = 0; c < n; ++c) {
+      for (int c = 0; c < k; ++c) {
+        const int i = 6 + hinges[c];
         const Eigen::Vector3d wc = w * columns_[c];
-        gradient_[index_[c]] += wc.dot(r);
-        for (int d = c; d < n; ++d) normal_(index_[c], index_[d]) += wc.dot(columns_[d]);
+        gradient_[i] += wc.dot(r);
+        // Against the root: e_d·wc for the translations, (e_d × a)·wc = e_d·(a × wc) for the
+        // turns.
+        accumulator_.col(i).head<3>() += wc;
+        accumulator_.col(i).segment<3>(3) += a.cross(wc);
+        for (int d = c; d < k; ++d) {
+          const int j = 6 + hinges[d];
+          // A chain's hinges need not be numbered root-first (the neck's may precede the
+          // lumbar's): into the upper triangle either way.
+          accumulator_(std::min(i, j), std::max(i, j)) += wc.dot(columns_[d]);
+        }
       }
     }
+    // The root's block: Σw·I; Σw·e_c·(e_d × a) = (e_d × Σw·a)_c; Σw·(e_c × a)·(e_d × a) =
+    // tr(Σw·a·aᵀ)·δ_cd − (Σw·a·aᵀ)_cd.
+    auto root = accumulator_.topLeftCorner<6, 6>();
+    root.topLeftCorner<3, 3>() = weight * Eigen::Matrix3d::Identity();
+    for (int d = 0; d < 3; ++d) {
+      root.block<3, 1>(0, 3 + d) = Eigen::Vector3d::Unit(d).cross(moment);
+    }
+    root.bottomRightCorner<3, 3>() = spread.trace() * Eigen::Matrix3d::Identity() - spread;
+    gradient_.head<3>() = pull;
+    gradient_.segment<3>(3) = twist;
     const double w2 = options_.hold_m_per_rad * options_.hold_m_per_rad;
     for (std::size_t k = 0; k < hold.size(); ++k) {
-      normal_(6 + k, 6 + k) += w2;
+      accumulator_(6 + k, 6 + k) += w2;
       gradient_[6 + k] += w2 * (pose.angles[k] - hold[k]);
     }
+    normal_ = accumulator_.topLeftCorner(unknowns, unknowns);
   }
 
   SkeletonKinematics kinematics_;
@@ -262,11 +296,11 @@ class FrameFit {
   std::vector<double> lower_, upper_;
   KinematicState state_;
   Matrix normal_, damped_;
+  Eigen::Matrix<double, kMaxUnknowns, kMaxUnknowns> accumulator_;
   Vector gradient_, step_;
-  Eigen::LDLT<Matrix, Eigen::Upper> ldlt_;
+  Eigen::LLT<Matrix, Eigen::Upper> llt_;
   Pose next_;
-  std::vector<Eigen::Vector3d> columns_;
-  std::vector<int> index_;
+  std::array<Eigen::Vector3d, kMaxUnknowns> columns_;
   double scale2_ = 0.0;
   std::vector<double> distances_, seen_;
 };
@@ -357,28 +391,32 @@ MarkerIkResult SolveMarkerIk(const Skeleton& skeleton, const WorldMarkers& marke
     }
     return n ? std::sqrt(sum / n) : kNaN;
   };
+  std::vector<double> hold;
   // Fits frame f from `pose`, the frame before's result.
   auto solve = [&](int f, Pose& pose) {
+    double rms = kNaN;
     if (fit.VisibleCount(f) < kMinMarkers) {
       held.push_back(f);
       fit.Follow(f, pose);
     } else {
-      const std::vector<double> hold = pose.angles;
+      hold = pose.angles;
       out.iterations += fit.Solve(f, hold, pose);
       // Lost (the markers missed by more than the rejection distance): the frame's own
       // segment-frame pose may be nearer than where the frames before led.
-      if (rms_of(f, pose) > options.reject_m && Finite(start.root[f])) {
+      rms = rms_of(f, pose);  // leaves `distances` at the pose
+      if (rms > options.reject_m && Finite(start.root[f])) {
         Pose fresh = start_pose(f);
         fit.Branch(fresh.angles, &hold);  // the same turns as the frames before: no 2π step
         out.iterations += fit.Solve(f, hold, fresh);
         if (fit.FinalCost(f, hold, fresh) < fit.FinalCost(f, hold, pose)) pose = std::move(fresh);
+        rms = rms_of(f, pose);
       }
     }
     t.root[f] = kinematics.RootPose(pose.root);
     std::copy(pose.angles.begin(), pose.angles.end(),
               t.angles.begin() + static_cast<std::ptrdiff_t>(f) * h);
     if (!held.empty() && held.back() == f) return;  // not fitted: no fit error to speak of
-    out.rms_m[f] = rms_of(f, pose);  // leaves `distances` at the final pose
+    out.rms_m[f] = rms;
     for (std::size_t k = 0; k < distances.size(); ++k) {
       if (!(distances[k] > options.reject_m)) continue;
       const int marker = fit.fitted_index()[k];
