@@ -340,8 +340,12 @@ bool RefineOnMarkers(const SegmentFrames& frames, const SynthesisOptions& option
                      const std::map<std::string, DualQuaterniond>& offsets, SynthesisResult& out) {
   RefinementOptions refinement;
   refinement.frames = options.refine_frames;
-  RefinementResult refined =
-      RefineSkeleton(out.skeleton, frames.markers, out.trajectory, refinement);
+  // Its poses start from the marker fit on synthesis' structure: segment-frame poses jump where
+  // clusters are few or swap labels, and the bundle's robust loss would leave such a frame where
+  // it starts (HDM05's walk: 94 mm marker rms over the refined frames from segment-frame poses).
+  const Trajectory poses =
+      SolveMarkerIk(out.skeleton, frames.markers, out.trajectory, options.marker_fit).trajectory;
+  RefinementResult refined = RefineSkeleton(out.skeleton, frames.markers, poses, refinement);
   if (refined.frames.empty()) {
     out.messages.insert(out.messages.end(), refined.messages.begin(), refined.messages.end());
     return false;
@@ -608,6 +612,5 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
-
 
 }  // namespace humsynth::synth

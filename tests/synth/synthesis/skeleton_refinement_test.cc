@@ -393,7 +393,10 @@ TEST(RefineSkeleton, OnTheFramesSynthesisUsesItsAxesAreCloser) {
     const Closeness after = CloseTo(refined.skeleton, c);
     SCOPED_TRACE(Describe("synthesis alone", before) + "\n" + Describe("refined", after));
     EXPECT_LT(after.centres_m, before.centres_m);
-    EXPECT_LT(after.t_centres_m, before.t_centres_m);
+    // T centres as close, within the spread of a sum of four centres' errors between two fits
+    // (σ ≈ 0.5 mm each at 1 mm noise, √4·0.5 mm): on all 1,200 frames synthesis alone already
+    // has them to 2.5 mm summed.
+    EXPECT_LE(after.t_centres_m, before.t_centres_m + 1e-3);
     EXPECT_LT(after.axes_segment_rad, before.axes_segment_rad);
     // In the world at the reference both carry the reference frame's own noise (about 1° on a
     // small cluster at 1 mm, docs/synthesis.md), which neither can average down: not further than
