@@ -8,6 +8,25 @@
 namespace humsynth::sim::internal {
 namespace {
 
+// rms, 95th percentile and largest of `values` (reordered); zeros when there are none.
+struct Spread {
+  double rms = 0.0, p95 = 0.0, max = 0.0;
+};
+
+Spread SpreadOf(std::vector<double>& values) {
+  Spread s;
+  if (values.empty()) return s;
+  double sum_squares = 0.0;
+  for (double v : values) sum_squares += v * v;
+  s.rms = std::sqrt(sum_squares / values.size());
+  // Nearest rank: the smallest value with at least 95 % of the samples at or below it.
+  const std::size_t rank = static_cast<std::size_t>(std::ceil(0.95 * values.size())) - 1;
+  std::nth_element(values.begin(), values.begin() + rank, values.end());
+  s.p95 = values[rank];
+  s.max = *std::max_element(values.begin(), values.end());
+  return s;
+}
+
 // Accumulates one summary's samples.
 struct Pool {
   std::vector<double> position;
@@ -23,14 +42,10 @@ struct Pool {
     TrackingSummary s;
     s.frames = static_cast<int>(position.size());
     if (position.empty()) return s;
-    double sum_squares = 0.0;
-    for (double p : position) sum_squares += p * p;
-    s.pos_rms_m = std::sqrt(sum_squares / position.size());
-    // Nearest rank: the smallest value with at least 95 % of the samples at or below it.
-    const std::size_t rank = static_cast<std::size_t>(std::ceil(0.95 * position.size())) - 1;
-    std::nth_element(position.begin(), position.begin() + rank, position.end());
-    s.pos_p95_m = position[rank];
-    s.pos_max_m = *std::max_element(position.begin(), position.end());
+    const Spread spread = SpreadOf(position);
+    s.pos_rms_m = spread.rms;
+    s.pos_p95_m = spread.p95;
+    s.pos_max_m = spread.max;
     s.rot_rms_rad = rotation.Rms();
     s.rot_max_rad = rotation.max();
     s.dq_rms = dq.Rms();
@@ -45,15 +60,10 @@ struct DistancePool {
   MarkerSummary Summary() {
     MarkerSummary s;
     s.frames = static_cast<int>(distances.size());
-    if (distances.empty()) return s;
-    double sum_squares = 0.0;
-    for (double d : distances) sum_squares += d * d;
-    s.rms_m = std::sqrt(sum_squares / distances.size());
-    // Nearest rank, as the segments' p95.
-    const std::size_t rank = static_cast<std::size_t>(std::ceil(0.95 * distances.size())) - 1;
-    std::nth_element(distances.begin(), distances.begin() + rank, distances.end());
-    s.p95_m = distances[rank];
-    s.max_m = *std::max_element(distances.begin(), distances.end());
+    const Spread spread = SpreadOf(distances);
+    s.rms_m = spread.rms;
+    s.p95_m = spread.p95;
+    s.max_m = spread.max;
     return s;
   }
 };

@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "base/internal/text_format.h"
+
 namespace humsynth::synth::internal {
 namespace {
 
@@ -62,6 +64,18 @@ std::string CsvReader::Where(int column) const {
     s += " (" + header_[column - 1] + ")";
   }
   return s;
+}
+
+double CsvReader::Time(const std::vector<std::string_view>& cells,
+                       std::vector<double>& times) const {
+  const double time = Number(cells[0], 1, false);
+  if (!times.empty() && !(time > times.back())) {
+    throw InputError(Where(1) + ": time " + std::string(cells[0]) +
+                     " does not increase (the row before has " + FormatDouble(times.back()) +
+                     ")");
+  }
+  times.push_back(time);
+  return time;
 }
 
 double CsvReader::Number(std::string_view cell, int column, bool allow_empty) const {

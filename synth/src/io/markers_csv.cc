@@ -93,13 +93,7 @@ WorldMarkers ParseMarkersCsv(const std::string& text, const std::string& path,
   std::vector<double> times;
   std::vector<std::string_view> cells;
   while (csv.NextRow(cells)) {
-    const double time = csv.Number(cells[0], 1, false);
-    if (!times.empty() && !(time > times.back())) {
-      throw InputError(csv.Where(1) + ": time " + std::string(cells[0]) +
-                       " does not increase (the row before has " +
-                       internal::FormatDouble(times.back()) + ")");
-    }
-    times.push_back(time);
+    csv.Time(cells, times);
     for (std::size_t m = 0; m < count; ++m) {
       const int first = 1 + static_cast<int>(m * kSuffixes.size());
       int empty = 0;

@@ -84,13 +84,7 @@ SegmentFrames ParseSegmentFramesCsv(const std::string& text, const std::string& 
   std::vector<std::vector<std::uint8_t>> tracked(groups);
   std::vector<std::string_view> cells;
   while (csv.NextRow(cells)) {
-    const double time = csv.Number(cells[0], 1, false);
-    if (!times.empty() && !(time > times.back())) {
-      throw InputError(csv.Where(1) + ": time " + std::string(cells[0]) +
-                       " does not increase (the row before has " +
-                       internal::FormatDouble(times.back()) + ")");
-    }
-    times.push_back(time);
+    csv.Time(cells, times);
     for (std::size_t g = 0; g < groups; ++g) {
       DualQuaterniond pose;
       const bool known = csv.Pose(cells, 1 + static_cast<int>(g * kSuffixes.size()), pose);

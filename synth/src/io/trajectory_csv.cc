@@ -60,13 +60,7 @@ Trajectory ParseTrajectory(const std::string& text, const std::string& path) {
                                 Eigen::Quaterniond(nan, nan, nan, nan));
   std::vector<std::string_view> cells;
   while (csv.NextRow(cells)) {
-    const double time = csv.Number(cells[0], 1, false);
-    if (!t.time_s.empty() && !(time > t.time_s.back())) {
-      throw InputError(csv.Where(1) + ": time " + std::string(cells[0]) +
-                       " does not increase (the row before has " +
-                       internal::FormatDouble(t.time_s.back()) + ")");
-    }
-    t.time_s.push_back(time);
+    csv.Time(cells, t.time_s);
     DualQuaterniond root;
     t.root.push_back(csv.Pose(cells, 1, root) ? root : unknown);
     for (std::size_t c = kFixedColumns.size(); c < cells.size(); ++c) {

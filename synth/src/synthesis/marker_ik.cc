@@ -48,7 +48,6 @@ class FrameFit {
       model_.push_back({segment, column, skeleton.MarkerReference(m),
                         static_cast<int>(&m - skeleton.markers.data())});
     }
-    for (const ModelMarker& m : model_) fitted_index_.push_back(m.skeleton_index);
     const int h = kinematics_.HingeCount();
     lower_.assign(h, -std::numeric_limits<double>::infinity());
     upper_.assign(h, std::numeric_limits<double>::infinity());
@@ -70,8 +69,8 @@ class FrameFit {
   }
 
   const SkeletonKinematics& kinematics() const { return kinematics_; }
-  // Skeleton::markers index of each fitted marker, in model_ order.
-  const std::vector<int>& fitted_index() const { return fitted_index_; }
+  // Skeleton::markers index of the k-th fitted marker.
+  int SkeletonIndex(std::size_t k) const { return model_[k].skeleton_index; }
 
   int VisibleCount(int frame) const {
     int n = 0;
@@ -292,7 +291,6 @@ class FrameFit {
   const WorldMarkers& markers_;
   const MarkerIkOptions& options_;
   std::vector<ModelMarker> model_;
-  std::vector<int> fitted_index_;
   std::vector<double> lower_, upper_;
   KinematicState state_;
   Matrix normal_, damped_;
@@ -419,7 +417,7 @@ MarkerIkResult SolveMarkerIk(const Skeleton& skeleton, const WorldMarkers& marke
     out.rms_m[f] = rms;
     for (std::size_t k = 0; k < distances.size(); ++k) {
       if (!(distances[k] > options.reject_m)) continue;
-      const int marker = fit.fitted_index()[k];
+      const int marker = fit.SkeletonIndex(k);
       ++out.rejected[marker];
       rejected_frames[marker].push_back(f);
     }

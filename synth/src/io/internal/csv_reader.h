@@ -34,6 +34,10 @@ class CsvReader {
   /// the place and the text otherwise.
   double Number(std::string_view cell, int column, bool allow_empty) const;
 
+  /// The row's first cell as its time, appended to `times`: a finite number above the row
+  /// before's, else InputError naming the place.
+  double Time(const std::vector<std::string_view>& cells, std::vector<double>& times) const;
+
   /// Seven cells x,y,z,qw,qx,qy,qz from index `first` (0-based) as world ← frame. All empty: false
   /// (unknown). Some empty, a non-number, or a quaternion whose norm is off 1 by more than
   /// kUnitTolerance: InputError naming the cell. The quaternion is normalised.
