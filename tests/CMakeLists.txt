@@ -68,10 +68,12 @@ target_compile_definitions(app_test PRIVATE
 target_link_libraries(app_test PRIVATE humsynth_test_support)  # SharedDir(), sanitizer skips
 add_dependencies(app_test humsynth)
 
-# The commands in-process: batch's plan, the staging folder, report.html.
+# The commands in-process: batch's plan, the marker accuracy of the whole path, the staging
+# folder, report.html.
 humsynth_add_test(app_commands_test
   SOURCES
     app/batch_plan_test.cc
+    app/marker_accuracy_test.cc
     app/run_report_test.cc
     app/staging_folder_test.cc
   LIBS humsynth_commands humsynth_test_support tinyxml2::tinyxml2)
