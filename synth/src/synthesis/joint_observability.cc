@@ -89,11 +89,18 @@ std::vector<std::string> ObservabilityStatements(const JointSolution& solution,
                   " direction(s) of the structure are not determined at all (the σ's cover the "
                   "rest)");
   }
-  if (type == JointType::kSpherical && solution.gimbal_margin_rad < thresholds.gimbal_margin_rad) {
-    out.push_back("the S decomposition came within " + Degrees(solution.gimbal_margin_rad) +
-                  " of gimbal lock");
+  if (type == JointType::kSpherical) {
+    if (std::string gimbal = GimbalStatement(solution.gimbal_margin_rad, thresholds);
+        !gimbal.empty()) {
+      out.push_back(std::move(gimbal));
+    }
   }
   return out;
+}
+
+std::string GimbalStatement(double margin_rad, const ObservabilityThresholds& thresholds) {
+  if (!(margin_rad < thresholds.gimbal_margin_rad)) return {};
+  return "the S decomposition came within " + Degrees(margin_rad) + " of gimbal lock";
 }
 
 }  // namespace humsynth::synth

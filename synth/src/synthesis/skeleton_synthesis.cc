@@ -1,6 +1,7 @@
 #include <humsynth/synth/base/atomic_file.h>
 #include <humsynth/synth/base/input_error.h>
 #include <humsynth/synth/model/skeleton_kinematics.h>
+#include <humsynth/synth/synthesis/joint_estimate.h>
 #include <humsynth/synth/synthesis/joint_ik.h>
 #include <humsynth/synth/synthesis/joint_observability.h>
 #include <humsynth/synth/synthesis/marker_placement.h>
@@ -399,6 +400,89 @@ bool RefineOnMarkers(const SegmentFrames& frames, const SynthesisOptions& option
   return true;
 }
 
+// Nearest an S decomposition comes to gimbal lock (a middle angle of ±90°) over `angles`, three
+// per frame, NaN frames skipped: the angles are continuous, not principal, so the distance is to
+// the nearest odd multiple of 90°.
+double GimbalMargin(const std::vector<double>& angles) {
+  double margin = M_PI / 2;
+  for (std::size_t i = 1; i < angles.size(); i += 3) {
+    if (std::isnan(angles[i])) continue;
+    margin = std::min(margin, std::abs(std::remainder(angles[i] - M_PI / 2, M_PI)));
+  }
+  return margin;
+}
+
+// An S joint's triad is a gauge: any orthonormal triad reaches the same rotations. Synthesis
+// chose it to keep the segment frames' rotations away from gimbal lock; where those frames jump
+// (swapped labels, nearly collinear upper-arm markers) the marker fit's rotations can pass
+// through it, and the first and third hinges then spin though the segment barely turns
+// (hdm05_mm_walk_floor's shoulders, at 340 rad/s). Chosen again from the fit's rotations when
+// that keeps them farther from it, the angles decomposed anew: the motion is the same. The
+// joint's gimbal statement is then said of the trajectory's angles.
+void RechooseSphericalTriads(SynthesisResult& out) {
+  Trajectory& t = out.trajectory;
+  const std::size_t h = t.hinges.size();
+  const int n = t.FrameCount();
+  std::size_t column = 0;
+  for (std::size_t j = 0; j < out.skeleton.joints.size(); ++j) {
+    SkeletonJoint& joint = out.skeleton.joints[j];
+    const int dof = DegreesOfFreedom(joint.type);
+    const std::size_t first = column;
+    column += dof;
+    if (joint.type != JointType::kSpherical) continue;
+    std::vector<double> angles(static_cast<std::size_t>(n) * 3);
+    for (int f = 0; f < n; ++f) {
+      for (int k = 0; k < 3; ++k) angles[f * 3 + k] = t.angles[f * h + first + k];
+    }
+    const Joint before = joint.joint();
+    std::vector<DualQuaterniond> rotations;
+    for (int f = 0; f < n; ++f) {
+      if (!std::isnan(angles[f * 3])) rotations.push_back(before.Displacement(&angles[f * 3]));
+    }
+    if (rotations.empty()) continue;
+    const double margin = GimbalMargin(angles);
+    double chosen_margin = 0.0;
+    Joint after = before;
+    after.axes = ChooseSphericalTriad(rotations, &chosen_margin);
+    // Worth a new triad only when it gains clearly: 10°, the observability statements' own
+    // margin of gimbal lock.
+    const bool rechoose = chosen_margin > margin + 10.0 * M_PI / 180;
+    if (rechoose) {
+      std::size_t r = 0;
+      const double* previous = nullptr;
+      for (int f = 0; f < n; ++f) {
+        double* a = &angles[f * 3];
+        if (std::isnan(a[0])) continue;
+        EstimateAngles(after, rotations[r++].real(), a);
+        for (int k = 0; previous && k < 3; ++k) {
+          a[k] += 2 * M_PI * std::round((previous[k] - a[k]) / (2 * M_PI));
+        }
+        previous = a;
+      }
+      for (int f = 0; f < n; ++f) {
+        for (int k = 0; k < 3; ++k) t.angles[f * h + first + k] = angles[f * 3 + k];
+      }
+      joint.axes = after.axes;
+    }
+    // The statement tells of the angles the trajectory holds, not of the segment frames'.
+    const double final_margin = GimbalMargin(angles);
+    const std::string old_statement = GimbalStatement(out.solutions[j].gimbal_margin_rad);
+    joint.observability.erase(
+        std::remove(joint.observability.begin(), joint.observability.end(), old_statement),
+        joint.observability.end());
+    if (std::string statement = GimbalStatement(final_margin); !statement.empty()) {
+      joint.observability.push_back(std::move(statement));
+    }
+    if (!rechoose) continue;
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "%s: S axes chosen again from the marker fit's rotations, which came within "
+                  "%.1f° of gimbal lock with synthesis' axes and stay %.1f° away now",
+                  joint.name.c_str(), margin * 180 / M_PI, final_margin * 180 / M_PI);
+    out.messages.push_back(line);
+  }
+}
+
 // The trajectory from the whole-body marker fit, started from the segment-frame one, and the
 // hinge ranges the avatar limits its joints to from it.
 void FitAnglesToMarkers(const SegmentFrames& frames, const SynthesisOptions& options,
@@ -407,6 +491,7 @@ void FitAnglesToMarkers(const SegmentFrames& frames, const SynthesisOptions& opt
       SolveMarkerIk(out.skeleton, frames.markers, out.trajectory, options.marker_fit);
   out.trajectory = std::move(fit.trajectory);
   fit.trajectory = {};
+  RechooseSphericalTriads(out);
   const std::size_t h = out.trajectory.hinges.size();
   std::size_t column = 0;
   for (SkeletonJoint& joint : out.skeleton.joints) {

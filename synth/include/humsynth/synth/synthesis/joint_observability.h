@@ -37,4 +37,8 @@ struct ObservabilityThresholds {
 std::vector<std::string> ObservabilityStatements(const JointSolution& solution,
                                                  const ObservabilityThresholds& thresholds = {});
 
+/// An S joint's statement for a decomposition that came within `margin_rad` of gimbal lock, or
+/// empty when that is no nearer than the threshold.
+std::string GimbalStatement(double margin_rad, const ObservabilityThresholds& thresholds = {});
+
 }  // namespace humsynth::synth

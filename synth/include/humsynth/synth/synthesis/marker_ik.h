@@ -42,7 +42,7 @@ struct MarkerIkOptions {
   /// Gauss–Newton steps per frame at most; a frame stops earlier once a step moves every marker
   /// by less than `tolerance_m`.
   int max_iterations = 12;
-  double tolerance_m = 1e-4;
+  double tolerance_m = 3e-4;
 
   /// Throws InputError naming the bad option.
   void Validate() const;
