@@ -125,6 +125,7 @@ class FrameFit {
     double lambda = 1e-6;
     double cost = Cost(frame, hold, pose);
     int steps = 0;
+    double moved_before = 0.0;  // the last accepted step's size
     for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
       BuildNormalEquations(frame, hold, pose);
       bool accepted = false;
@@ -159,6 +160,11 @@ class FrameFit {
           cost = next_cost;
           lambda = std::max(lambda * 0.1, 1e-9);
           accepted = true;
+          // Steps shrinking by a ratio q leave about step·q / (1 − q) still to go: under the
+          // tolerance, the step that would confirm it is not worth its normal equations.
+          const double q = moved_before > 0 ? moved / moved_before : 1.0;
+          if (q < 0.5 && moved * q / (1 - q) < options_.tolerance_m) return steps;
+          moved_before = moved;
         } else {
           lambda *= 10.0;
         }
