@@ -38,7 +38,7 @@ humsynth_add_test(synth_test
     synth/synthesis/joint_synthesis_test.cc
     synth/synthesis/skeleton_refinement_test.cc
     synth/synthesis/skeleton_synthesis_test.cc
-    synth/synthesis/spherical_triad_test.cc
+    synth/synthesis/real_angle_continuity_test.cc
     synth/synthesis/marker_placement_test.cc
     synth/synthesis/marker_ik_test.cc
     synth/synthetic/performer_test.cc

@@ -194,8 +194,10 @@ TEST(RunMarkers, AReplayOfTheRunFolderMeasuresTheMarkersAsTheRunInMemory) {
   const nlohmann::json& kinematic = in_memory.at("kinematic").at("markers");
   EXPECT_EQ(kinematic.at("per_marker").size(), 60u);  // four on each of the 15 segments
   EXPECT_EQ(kinematic.at("frames"), 40 * 60);
+  // Noise-free: the marker fit's only error is its hold's lag (tens of µm,
+  // marker_placement_test.cc).
   EXPECT_LE(kinematic.at("rms_m").get<double>(), 1e-5);
-  EXPECT_LE(kinematic.at("max_m").get<double>(), 1e-5);
+  EXPECT_LE(kinematic.at("max_m").get<double>(), 5e-5);
   EXPECT_EQ(summary.kinematic_marker_rms_m, kinematic.at("rms_m").get<double>());
   EXPECT_EQ(summary.dynamic_marker_rms_m,
             in_memory.at("dynamic").at("markers").at("rms_m").get<double>());

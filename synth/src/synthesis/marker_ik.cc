@@ -102,7 +102,8 @@ class FrameFit {
   // a poor segment pose) would see them all as outliers and stay where it is, so it first fits
   // with the scale widened to the median miss (the median ignores the few true outliers), then
   // with the scale asked for.
-  int Solve(int frame, const std::vector<double>& hold, Pose& pose) {
+  int Solve(int frame, const std::vector<double>& hold, double hold_m_per_rad, Pose& pose) {
+    hold2_ = hold_m_per_rad * hold_m_per_rad;
     Distances(frame, pose, distances_);
     std::vector<double>& seen = seen_;
     seen.clear();
@@ -175,7 +176,9 @@ class FrameFit {
   }
 
   // The cost Solve minimises last, at `pose`.
-  double FinalCost(int frame, const std::vector<double>& hold, const Pose& pose) {
+  double FinalCost(int frame, const std::vector<double>& hold, double hold_m_per_rad,
+                   const Pose& pose) {
+    hold2_ = hold_m_per_rad * hold_m_per_rad;
     scale2_ = options_.robust_scale_m * options_.robust_scale_m;
     return Cost(frame, hold, pose);
   }
@@ -217,9 +220,8 @@ class FrameFit {
               .squaredNorm();
       cost += s2 * std::log1p(d2 / s2);
     }
-    const double w = options_.hold_m_per_rad;
     for (std::size_t k = 0; k < hold.size(); ++k) {
-      cost += w * w * (pose.angles[k] - hold[k]) * (pose.angles[k] - hold[k]);
+      cost += hold2_ * (pose.angles[k] - hold[k]) * (pose.angles[k] - hold[k]);
     }
     return cost;
   }
@@ -285,7 +287,7 @@ class FrameFit {
     root.bottomRightCorner<3, 3>() = spread.trace() * Eigen::Matrix3d::Identity() - spread;
     gradient_.head<3>() = pull;
     gradient_.segment<3>(3) = twist;
-    const double w2 = options_.hold_m_per_rad * options_.hold_m_per_rad;
+    const double w2 = hold2_;
     for (std::size_t k = 0; k < hold.size(); ++k) {
       accumulator_(6 + k, 6 + k) += w2;
       gradient_[6 + k] += w2 * (pose.angles[k] - hold[k]);
@@ -306,6 +308,7 @@ class FrameFit {
   Pose next_;
   std::array<Eigen::Vector3d, kMaxUnknowns> columns_;
   double scale2_ = 0.0;
+  double hold2_ = 0.0;  // the hold's weight squared, for the frame being solved
   std::vector<double> distances_, seen_;
 };
 
@@ -396,23 +399,28 @@ MarkerIkResult SolveMarkerIk(const Skeleton& skeleton, const WorldMarkers& marke
     return n ? std::sqrt(sum / n) : kNaN;
   };
   std::vector<double> hold;
-  // Fits frame f from `pose`, the frame before's result.
-  auto solve = [&](int f, Pose& pose) {
+  // Fits frame f from `pose`, the frame before's result; `fitted` false when `pose` is only a
+  // start (the segment frames' pose of the first frame), which is then held a tenth as
+  // strongly: a guess, not a frame the markers fixed.
+  auto solve = [&](int f, Pose& pose, bool fitted) {
     double rms = kNaN;
+    const double weight = options.hold_m_per_rad * (fitted ? 1.0 : 0.1);
     if (fit.VisibleCount(f) < kMinMarkers) {
       held.push_back(f);
       fit.Follow(f, pose);
     } else {
       hold = pose.angles;
-      out.iterations += fit.Solve(f, hold, pose);
+      out.iterations += fit.Solve(f, hold, weight, pose);
       // Lost (the markers missed by more than the rejection distance): the frame's own
       // segment-frame pose may be nearer than where the frames before led.
       rms = rms_of(f, pose);  // leaves `distances` at the pose
       if (rms > options.reject_m && Finite(start.root[f])) {
         Pose fresh = start_pose(f);
         fit.Branch(fresh.angles, &hold);  // the same turns as the frames before: no 2π step
-        out.iterations += fit.Solve(f, hold, fresh);
-        if (fit.FinalCost(f, hold, fresh) < fit.FinalCost(f, hold, pose)) pose = std::move(fresh);
+        out.iterations += fit.Solve(f, hold, weight, fresh);
+        if (fit.FinalCost(f, hold, weight, fresh) < fit.FinalCost(f, hold, weight, pose)) {
+          pose = std::move(fresh);
+        }
         rms = rms_of(f, pose);
       }
     }
@@ -433,11 +441,11 @@ MarkerIkResult SolveMarkerIk(const Skeleton& skeleton, const WorldMarkers& marke
     // Forward from the first frame that can start, then back from it to the capture's start.
     const int first = FirstStart(start, fit, frames);
     Pose pose = start_pose(first);
-    solve(first, pose);
+    solve(first, pose, false);
     const Pose at_first = pose;
-    for (int f = first + 1; f < frames; ++f) solve(f, pose);
+    for (int f = first + 1; f < frames; ++f) solve(f, pose, true);
     pose = at_first;
-    for (int f = first - 1; f >= 0; --f) solve(f, pose);
+    for (int f = first - 1; f >= 0; --f) solve(f, pose, true);
   }
 
   for (std::size_t m = 0; m < skeleton.markers.size(); ++m) {

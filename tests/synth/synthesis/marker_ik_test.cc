@@ -105,7 +105,9 @@ TEST(SolveMarkerIk, HiddenSegmentIsHeldByItsJoints) {
   for (int frame = 30; frame < 60; ++frame) {
     EXPECT_NEAR(r.trajectory.Angle(frame, wrist), r.trajectory.Angle(29, wrist), 1e-6) << frame;
   }
-  EXPECT_LE(Max(r.rms_m), 1e-5);  // every visible marker still fits exactly
+  // Every visible marker still fits, but for the hold's lag (tens of µm,
+  // marker_placement_test.cc).
+  EXPECT_LE(Max(r.rms_m), 5e-5);
 }
 
 TEST(SolveMarkerIk, NoisyWalkStaysNearTheNoiseAndContinuous) {

@@ -41,9 +41,13 @@ TEST(PlaceMarkers, NoiseFreeModelMarkersFollowTheCapturedOnes) {
       worst = std::max(worst, (model - frames.markers.position(f, k)).norm());
     }
   }
-  // Noise-free, synthesis recovers the structure and the angles to its solver's tolerance
-  // (joint centres to well under 0.1 mm), so a marker misses by far less than 1 µm per link.
-  EXPECT_LE(worst, 1e-6);
+  // Noise-free, synthesis recovers the structure to its solver's tolerance (joint centres to
+  // well under 0.1 mm), and the marker fit the angles but for its hold's lag: each hinge is
+  // pulled towards the frame before's angle with a weight (10 mm/rad)² against the (lever arm)²
+  // of the markers that see it, 1.3 % for the weakest (a wrist, three markers 5 cm off), of a
+  // step between frames of up to 0.03 rad: 4e-4 rad, which misses markers a few centimetres
+  // further out by tens of µm (25 µm measured).
+  EXPECT_LE(worst, 5e-5);
 }
 
 TEST(PlaceMarkers, SiteNamesAreValidAndUnique) {

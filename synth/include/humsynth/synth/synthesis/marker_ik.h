@@ -33,8 +33,12 @@ struct MarkerIkOptions {
   /// A sample farther than this from the model's marker after the fit counts as rejected.
   double reject_m = 0.06;
   /// Weight of the pull towards the previous frame's angles, as metres of marker distance per
-  /// radian: small against any marker that sees the hinge, enough to hold one none does.
-  double hold_m_per_rad = 1e-3;
+  /// radian. Against a hinge its markers see from 10 cm (0.03 m²/rad² for three of them) it
+  /// weighs 0.3 %; it holds a segment no marker sees, and a combination the markers barely see:
+  /// a straight arm's rotation about the humerus, which the shoulder's and elbow's collinear
+  /// hinges trade between them (Plug-in Gait's static trial spun them at 150 rad/s under 1 mm/rad).
+  /// Its lag keeps noise-free markers within 0.003 mm.
+  double hold_m_per_rad = 1e-2;
   /// Added on both sides of each hinge's observed range (SkeletonJoint::hinge_ranges). That range
   /// comes from the segment frames, whose decomposition into angles can differ from the whole-body
   /// fit's near an S joint's gimbal lock: a narrow margin holds a hinge at its limit there.

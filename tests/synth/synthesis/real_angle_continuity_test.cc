@@ -1,6 +1,6 @@
-// An S joint's three hinges are one parametrisation of a ball joint; near gimbal lock (a middle
-// angle of ±90°) the first and third spin though the segment barely turns. Synthesis chooses the
-// triad to keep the segment frames' rotations clear of it; the trajectory holds the marker fit's.
+// Joint angles of real captures move no faster than their markers: neither a parametrisation's
+// singularity (an S joint's gimbal lock) nor a direction the markers barely see may make a hinge
+// spin while the body is still.
 
 #include <gtest/gtest.h>
 #include <humsynth/synth/capture/capture_reader.h>
@@ -59,6 +59,31 @@ TEST(SynthesizeSkeleton, SphericalAnglesStayClearOfGimbalLockOrSaySo) {
                std::string::npos;
       }));
   EXPECT_GE(rechosen, 1);
+}
+
+TEST(SynthesizeSkeleton, AStaticTrialsHingesStayStill) {
+  HUMSYNTH_REQUIRE_SHARED_MOCAP();
+  HUMSYNTH_SKIP_UNDER_SANITIZERS();
+  // Plug-in Gait's static trial: the subject stands with straight arms, where the shoulder's
+  // and the elbow's hinges about the humerus are collinear and the upper-arm markers, nearly on
+  // that line, barely see the humerus' rotation. A standing subject turns no hinge at 30 rad/s
+  // (a quarter of a radian between two of its 120 Hz frames).
+  const std::string path =
+      (testing::SharedDir() / "mocap/pig_walk_pycgm/Static_trial.c3d").string();
+  const SynthesisResult r = SynthesizeSkeleton(ReadCapture(path).frames);
+  const Trajectory& t = r.trajectory;
+  const std::size_t h = t.hinges.size();
+  ASSERT_GT(t.FrameCount(), 100);
+  for (std::size_t k = 0; k < h; ++k) {
+    double fastest = 0.0;
+    int at = 0;
+    for (int f = 1; f < t.FrameCount(); ++f) {
+      const double rate = std::abs(t.angles[f * h + k] - t.angles[(f - 1) * h + k]) /
+                          (t.time_s[f] - t.time_s[f - 1]);
+      if (rate > fastest) fastest = rate, at = f;
+    }
+    EXPECT_LE(fastest, 30.0) << t.hinges[k] << " at frame " << at;
+  }
 }
 
 }  // namespace
