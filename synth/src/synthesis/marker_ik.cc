@@ -2,7 +2,6 @@
 #include <humsynth/synth/model/skeleton_kinematics.h>
 #include <humsynth/synth/synthesis/marker_ik.h>
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -28,8 +27,29 @@ struct ModelMarker {
 // no more than 3 per joint of 15 segments in any. Fixed-capacity matrices keep the per-frame
 // solve off the heap.
 constexpr int kMaxUnknowns = 6 + 3 * 14;
-using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
 using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
+using Square = Eigen::Matrix<double, kMaxUnknowns, kMaxUnknowns>;
+
+// Solves A·x = b in place (b becomes x) for the symmetric positive definite A in the upper
+// triangle of a's leading n×n block, which becomes U of A = UᵀU; false when A is not positive
+// definite. Column by column, so every inner product runs down contiguous memory: for systems
+// of this size, several times less work than a general blocked factorisation.
+bool CholeskySolve(int n, Square& a, Vector& b) {
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < j; ++i) {
+      a(i, j) = (a(i, j) - a.col(i).head(i).dot(a.col(j).head(i))) / a(i, i);
+    }
+    const double d = a(j, j) - a.col(j).head(j).squaredNorm();
+    if (!(d > 0)) return false;
+    a(j, j) = std::sqrt(d);
+  }
+  for (int i = 0; i < n; ++i) b[i] = (b[i] - a.col(i).head(i).dot(b.head(i))) / a(i, i);
+  for (int i = n - 1; i >= 0; --i) {
+    b[i] /= a(i, i);
+    b.head(i) -= b[i] * a.col(i).head(i);
+  }
+  return true;
+}
 
 // One frame's unknowns: the root body's displacement and the hinge angles.
 struct Pose {
@@ -64,7 +84,6 @@ class FrameFit {
       }
     }
     const int n = 6 + h;
-    normal_.resize(n, n);
     gradient_.resize(n);
   }
 
@@ -131,14 +150,15 @@ class FrameFit {
       BuildNormalEquations(frame, hold, pose);
       bool accepted = false;
       for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
-        damped_ = normal_;
-        damped_.diagonal() += lambda * (normal_.diagonal().array() + 1e-9).matrix();
-        llt_.compute(damped_);
-        if (llt_.info() != Eigen::Success) {
+        const int unknowns = static_cast<int>(gradient_.size());
+        damped_.topLeftCorner(unknowns, unknowns) = accumulator_.topLeftCorner(unknowns, unknowns);
+        damped_.diagonal().head(unknowns) +=
+            lambda * (accumulator_.diagonal().head(unknowns).array() + 1e-9).matrix();
+        step_ = -gradient_;
+        if (!CholeskySolve(unknowns, damped_, step_)) {
           lambda *= 10.0;
           continue;
         }
-        step_ = -llt_.solve(gradient_);
         const Vector& step = step_;
         Pose& next = next_;
         next.root = SkeletonKinematics::StepRoot(pose.root, step.head<3>(), step.segment<3>(3),
@@ -234,7 +254,7 @@ class FrameFit {
   // rows are added pair by pair into the upper triangle of a fixed-stride accumulator.
   // state_ must be `pose`'s: Minimize only calls this right after Cost posed it.
   void BuildNormalEquations(int frame, const std::vector<double>& hold, const Pose& pose) {
-    const int unknowns = static_cast<int>(normal_.rows());
+    const int unknowns = static_cast<int>(gradient_.size());
     accumulator_.topLeftCorner(unknowns, unknowns).setZero();
     gradient_.setZero();
     const double s2 = scale2_;
@@ -292,7 +312,6 @@ class FrameFit {
       accumulator_(6 + k, 6 + k) += w2;
       gradient_[6 + k] += w2 * (pose.angles[k] - hold[k]);
     }
-    normal_ = accumulator_.topLeftCorner(unknowns, unknowns);
   }
 
   SkeletonKinematics kinematics_;
@@ -301,10 +320,9 @@ class FrameFit {
   std::vector<ModelMarker> model_;
   std::vector<double> lower_, upper_;
   KinematicState state_;
-  Matrix normal_, damped_;
-  Eigen::Matrix<double, kMaxUnknowns, kMaxUnknowns> accumulator_;
+  // The normal equations' upper triangle, and its damped copy that CholeskySolve factors.
+  Square accumulator_, damped_;
   Vector gradient_, step_;
-  Eigen::LLT<Matrix, Eigen::Upper> llt_;
   Pose next_;
   std::array<Eigen::Vector3d, kMaxUnknowns> columns_;
   double scale2_ = 0.0;

@@ -167,7 +167,10 @@ void StartStructure(const Skeleton& start, const RefinementModel& model,
     const RefinementModel::Link& link = model.link(j);
     const int size = JointBlockSize(link.type);
     x.joint_offset.push_back(size ? static_cast<int>(x.joints.size()) : -1);
-    x.held.push_back(size > 0 && Undetermined(start.joints[j], options));
+    const std::vector<std::string>& named = options.held_joints;
+    x.held.push_back(size > 0 && (Undetermined(start.joints[j], options) ||
+                                  std::find(named.begin(), named.end(), start.joints[j].name) !=
+                                      named.end()));
     if (!size) continue;
     x.joints.insert(x.joints.end(), link.centre.data(), link.centre.data() + 3);
     if (size == 6) x.joints.insert(x.joints.end(), {0.0, 0.0, 0.0});
@@ -374,13 +377,16 @@ void SolveBundle(const RefinementModel& model, const WorldMarkers& markers,
   out.iterations += static_cast<int>(summary.iterations.size()) - 1;
 }
 
-void Describe(RefinementResult& out) {
+// `asked`: the joints the caller held (RefinementOptions::held_joints), which it speaks of itself.
+void Describe(RefinementResult& out, const std::vector<std::string>& asked) {
   constexpr double kDegree = M_PI / 180.0;
   for (const JointRefinement& j : out.joints) {
     if (j.held) {
-      out.messages.push_back(j.joint +
-                             ": held as synthesis found it: its hinges barely moved, which "
-                             "determines neither its centre nor its axes");
+      if (std::find(asked.begin(), asked.end(), j.joint) == asked.end()) {
+        out.messages.push_back(j.joint +
+                               ": held as synthesis found it: its hinges barely moved, which "
+                               "determines neither its centre nor its axes");
+      }
       continue;
     }
     char line[200];
@@ -463,7 +469,7 @@ RefinementResult RefineSkeleton(const Skeleton& start, const WorldMarkers& marke
   out.rms_after_m = MarkerRms(model, markers, tracked, x);
   Finish(start, kinematics, model, tracked, poses, x, out);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
-  Describe(out);
+  Describe(out, options.held_joints);
   return out;
 }
 

@@ -284,8 +284,8 @@ std::vector<DualQuaterniond> WorldMotion(const SegmentFrames& frames, const Skel
   return out;
 }
 
-// Why the refined skeleton is not to be taken, or empty: a joint it moved far beyond what the
-// per-joint synthesis found the joint uncertain by (JointUncertainty). Both estimate one joint;
+// The joints the refinement moved far beyond what the per-joint synthesis found them uncertain
+// by (JointUncertainty), each with its largest such move in words, the worst first. Both estimate one joint;
 // where the model fits the markers they differ by a few σ (on the generated performer, with
 // soft-tissue artefact too, at most 5σ for centres and 12σ for axes: 9 mm and 8°). Real
 // captures the model does not fit (a trunk or shoulder girdle that bends where the model has
@@ -293,10 +293,16 @@ std::vector<DualQuaterniond> WorldMotion(const SegmentFrames& frames, const Skel
 // better marker fit with moves of 16–220σ, centres 4–19 cm and axes 16–140°, which no joint
 // makes. A move counts when it passes both 10σ and an
 // absolute 20 mm (a centre, or an R axis line across its axis) or 15° (an axis).
-std::string ImplausibleMove(const Skeleton& synthesized, const Skeleton& refined) {
+struct ImplausibleMove {
+  std::string joint;
+  std::string move;  // "hip_l's centre would move 43.1 mm, 26× the 1.7 mm σ synthesis found"
+  double sigmas = 0.0;
+};
+
+std::vector<ImplausibleMove> ImplausibleMoves(const Skeleton& synthesized,
+                                              const Skeleton& refined) {
   constexpr double kSigmas = 10.0, kCentreM = 0.02, kAxisRad = 15.0 * M_PI / 180.0;
-  std::string worst;
-  double worst_ratio = 0.0;
+  std::vector<ImplausibleMove> out;
   char line[200];
   for (std::size_t j = 0; j < synthesized.joints.size(); ++j) {
     const SkeletonJoint& before = synthesized.joints[j];
@@ -304,66 +310,99 @@ std::string ImplausibleMove(const Skeleton& synthesized, const Skeleton& refined
     if (before.type == JointType::kRigid || !before.uncertainty) continue;
     const JointUncertainty& u = *before.uncertainty;
     const bool revolute = before.type == JointType::kRevolute;
+    ImplausibleMove worst{before.name, {}, 0.0};
     const Eigen::Vector3d step = after.center - before.center;
     const double moved = revolute ? step.cross(after.axes[0]).norm() : step.norm();
     const double sigma = revolute ? u.line_m : u.centre_m;
-    if (moved > kCentreM && moved > kSigmas * sigma && moved > worst_ratio * sigma) {
-      worst_ratio = moved / std::max(sigma, 1e-12);
+    if (moved > kCentreM && moved > kSigmas * sigma) {
+      worst.sigmas = moved / std::max(sigma, 1e-12);
       std::snprintf(line, sizeof line,
                     "%s's %s would move %.1f mm, %.0f× the %.1f mm σ synthesis found",
                     before.name.c_str(), revolute ? "axis line" : "centre", 1e3 * moved,
-                    worst_ratio, 1e3 * sigma);
-      worst = line;
+                    worst.sigmas, 1e3 * sigma);
+      worst.move = line;
     }
     for (std::size_t k = 0; k < before.axes.size() && k < u.axes_rad.size(); ++k) {
       const double turned =
           std::atan2(after.axes[k].cross(before.axes[k]).norm(), after.axes[k].dot(before.axes[k]));
       if (turned > kAxisRad && turned > kSigmas * u.axes_rad[k] &&
-          turned > worst_ratio * u.axes_rad[k]) {
-        worst_ratio = turned / std::max(u.axes_rad[k], 1e-12);
+          turned > worst.sigmas * u.axes_rad[k]) {
+        worst.sigmas = turned / std::max(u.axes_rad[k], 1e-12);
         std::snprintf(line, sizeof line,
                       "%s's axis %zu would turn %.1f°, %.0f× the %.2f° σ synthesis found",
-                      before.name.c_str(), k + 1, turned * 180 / M_PI, worst_ratio,
+                      before.name.c_str(), k + 1, turned * 180 / M_PI, worst.sigmas,
                       u.axes_rad[k] * 180 / M_PI);
-        worst = line;
+        worst.move = line;
       }
     }
+    if (!worst.move.empty()) out.push_back(std::move(worst));
   }
-  return worst;
+  std::sort(out.begin(), out.end(), [](const ImplausibleMove& a, const ImplausibleMove& b) {
+    return a.sigmas > b.sigmas;
+  });
+  return out;
 }
 
-// Refines the synthesized skeleton on the captured markers, refits the frame sites to it, then
-// finds every frame's angles on the refined structure from the segment frames, joint by joint as
-// synthesis does, with each joint's errors and observed ranges measured again. False when the
-// refinement had nothing to fit or moved a joint beyond belief (its messages say which), and
-// the skeleton is as synthesis left it.
+// rms over the frames `fit` fitted of each frame's marker rms; NaN when it fitted none.
+double OverallRms(const MarkerIkResult& fit) {
+  double sum = 0.0;
+  int n = 0;
+  for (double r : fit.rms_m) {
+    if (!std::isnan(r)) sum += r * r, ++n;
+  }
+  return n ? std::sqrt(sum / n) : kNaN;
+}
+
+// Refines the synthesized skeleton on the captured markers, refits the frame sites to it, finds
+// every frame's angles on the refined structure from the segment frames, joint by joint as
+// synthesis does, with each joint's errors and observed ranges measured again, and fits the
+// markers on it. `fit` is the marker fit on synthesis' structure, where the refinement's poses
+// start; it becomes the refined structure's when the refinement is taken. False when the
+// refinement had nothing to fit, moved joints beyond belief round after round, or would not
+// bring the whole capture's markers closer (its messages say which), and `out` and `fit` are as
+// they came.
 bool RefineOnMarkers(const SegmentFrames& frames, const SynthesisOptions& options,
-                     const std::map<std::string, DualQuaterniond>& offsets, SynthesisResult& out) {
+                     const std::map<std::string, DualQuaterniond>& offsets, SynthesisResult& out,
+                     MarkerIkResult& fit) {
   RefinementOptions refinement;
   refinement.frames = options.refine_frames;
   // Its poses start from the marker fit on synthesis' structure: segment-frame poses jump where
   // clusters are few or swap labels, and the bundle's robust loss would leave such a frame where
   // it starts (HDM05's walk: 94 mm marker rms over the refined frames from segment-frame poses).
-  const Trajectory poses =
-      SolveMarkerIk(out.skeleton, frames.markers, out.trajectory, options.marker_fit).trajectory;
-  RefinementResult refined = RefineSkeleton(out.skeleton, frames.markers, poses, refinement);
-  if (refined.frames.empty()) {
-    out.messages.insert(out.messages.end(), refined.messages.begin(), refined.messages.end());
-    return false;
+  const Trajectory& poses = fit.trajectory;
+  // A joint moved beyond belief is held as synthesis found it and the rest refined again: the
+  // markers and the joint model disagree at that joint (a shoulder girdle that moves, a wrist
+  // a trial leaves still), not necessarily elsewhere. Three rounds at most.
+  constexpr int kRounds = 3;
+  std::vector<std::string> holds;
+  RefinementResult refined;
+  for (int round = 1;; ++round) {
+    refined = RefineSkeleton(out.skeleton, frames.markers, poses, refinement);
+    if (refined.frames.empty()) {
+      out.messages.insert(out.messages.end(), refined.messages.begin(), refined.messages.end());
+      return false;
+    }
+    const std::vector<ImplausibleMove> beyond = ImplausibleMoves(out.skeleton, refined.skeleton);
+    if (beyond.empty()) break;
+    if (round == kRounds) {
+      // The rms line, then why the structure stays synthesis': a joint's lines would only
+      // confuse.
+      out.messages.push_back(refined.messages.back());
+      out.messages.push_back("refinement not taken: with " + std::to_string(holds.size()) +
+                             " joint(s) held, " + beyond.front().move +
+                             "; the markers and the joint model disagree there, so the "
+                             "per-joint synthesis stands");
+      return false;
+    }
+    for (const ImplausibleMove& m : beyond) {
+      holds.push_back(m.joint + ": held as synthesis found it: refined with the rest, " + m.move +
+                      ", which no joint does; the markers and the joint model disagree there");
+      refinement.held_joints.push_back(m.joint);
+    }
   }
-  if (const std::string why = ImplausibleMove(out.skeleton, refined.skeleton); !why.empty()) {
-    // The rms line, then why the structure stays synthesis': a joint's lines would only confuse.
-    out.messages.push_back(refined.messages.back());
-    out.messages.push_back("refinement not taken: " + why +
-                           "; the markers and the joint model disagree there, so the per-joint "
-                           "synthesis stands");
-    return false;
-  }
-  out.messages.insert(out.messages.end(), refined.messages.begin(), refined.messages.end());
   const std::map<std::string, DualQuaterniond> sites =
       ReferenceFrames(frames, refined.skeleton, offsets, RefitReferenceFrames(frames, refined));
-  Skeleton& skeleton = out.skeleton;
-  skeleton = std::move(refined.skeleton);
+  Skeleton skeleton = std::move(refined.skeleton);
   // The frame sites refitted, and the markers' places in their bodies with them (the root's body
   // origin is its frame site).
   std::vector<Eigen::Vector3d> references;
@@ -396,7 +435,29 @@ bool RefineOnMarkers(const SegmentFrames& frames, const SynthesisOptions& option
     joint.error = MeasureJointErrors(s.joint, s.angles, motion, child_origin);
     joint.hinge_ranges = ObservedRanges(s.joint, s.angles);
   }
-  out.trajectory = FillTrajectory(frames, skeleton, series, out.messages);
+  std::vector<std::string> notes;
+  Trajectory trajectory = FillTrajectory(frames, skeleton, series, notes);
+  // Taken only when the whole capture's markers come closer: the bundle fits a few hundred
+  // frames, and a structure that fits them better can fit the rest worse (c3dorg's gait trial:
+  // 5.4 → 5.2 mm over the refined frames, 6.0 → 6.4 mm over all).
+  MarkerIkResult refit = SolveMarkerIk(skeleton, frames.markers, trajectory, options.marker_fit);
+  const double before = OverallRms(fit), after = OverallRms(refit);
+  if (!(after < before)) {
+    out.messages.push_back(refined.messages.back());
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "refinement not taken: over the whole capture the markers would fit at %.2f mm "
+                  "rms, not closer than the %.2f mm of synthesis' structure",
+                  1e3 * after, 1e3 * before);
+    out.messages.push_back(line);
+    return false;
+  }
+  out.messages.insert(out.messages.end(), holds.begin(), holds.end());
+  out.messages.insert(out.messages.end(), refined.messages.begin(), refined.messages.end());
+  out.messages.insert(out.messages.end(), notes.begin(), notes.end());
+  out.skeleton = std::move(skeleton);
+  out.trajectory = std::move(trajectory);
+  fit = std::move(refit);
   return true;
 }
 
@@ -483,12 +544,9 @@ void RechooseSphericalTriads(SynthesisResult& out) {
   }
 }
 
-// The trajectory from the whole-body marker fit, started from the segment-frame one, and the
-// hinge ranges the avatar limits its joints to from it.
-void FitAnglesToMarkers(const SegmentFrames& frames, const SynthesisOptions& options,
-                        SynthesisResult& out) {
-  MarkerIkResult fit =
-      SolveMarkerIk(out.skeleton, frames.markers, out.trajectory, options.marker_fit);
+// The trajectory from the whole-body marker fit `fit` (started from the segment-frame one), and
+// the hinge ranges the avatar limits its joints to from it.
+void FitAnglesToMarkers(MarkerIkResult fit, SynthesisResult& out) {
   out.trajectory = std::move(fit.trajectory);
   fit.trajectory = {};
   RechooseSphericalTriads(out);
@@ -687,12 +745,15 @@ SynthesisResult SynthesizeSkeleton(const SegmentFrames& frames, const SynthesisO
   // frame's angles again; the notes of gaps are then said of that trajectory instead.
   std::vector<std::string> notes;
   out.trajectory = FillTrajectory(frames, skeleton, out.solutions, notes);
-  const bool refine = options.refine && !skeleton.markers.empty();
-  if (!(refine && RefineOnMarkers(frames, options, offsets, out))) {
+  if (skeleton.markers.empty() || !(options.refine || options.angles == AngleSource::kMarkers)) {
     out.messages.insert(out.messages.end(), notes.begin(), notes.end());
-  }
-  if (options.angles == AngleSource::kMarkers && !skeleton.markers.empty()) {
-    FitAnglesToMarkers(frames, options, out);
+  } else {
+    MarkerIkResult fit =
+        SolveMarkerIk(skeleton, frames.markers, out.trajectory, options.marker_fit);
+    if (!(options.refine && RefineOnMarkers(frames, options, offsets, out, fit))) {
+      out.messages.insert(out.messages.end(), notes.begin(), notes.end());
+    }
+    if (options.angles == AngleSource::kMarkers) FitAnglesToMarkers(std::move(fit), out);
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -512,13 +512,24 @@ TEST(RefinementOptions, RejectsTooFewFramesAndBadWeights) {
   EXPECT_NO_THROW(synthesis.Validate());
 }
 
-TEST(SynthesizeSkeleton, KeepsSynthesisWhereTheRefinementWouldMoveAJointBeyondBelief) {
+// rms over the fitted frames of each frame's marker rms.
+double OverallRms(const MarkerIkResult& fit) {
+  double sum = 0.0;
+  int n = 0;
+  for (double r : fit.rms_m) {
+    if (!std::isnan(r)) sum += r * r, ++n;
+  }
+  return std::sqrt(sum / n);
+}
+
+TEST(SynthesizeSkeleton, HoldsAJointTheRefinementWouldMoveBeyondBelief) {
   HUMSYNTH_REQUIRE_SHARED_MOCAP();
   HUMSYNTH_SKIP_UNDER_SANITIZERS();
   // A real gait capture in the paper's topology: the trunk bends where its lumbar is rigid, and
-  // the bundle would buy a better marker fit (6.7 → 4.7 mm rms) by moving the neck 9 cm, 58× the
-  // σ synthesis found it to. Such a structure is not the performer's: synthesis stands, and says
-  // why.
+  // the bundle would buy a better marker fit by moving the neck 9 cm, 58× the σ synthesis found
+  // it to. Such a joint is not the performer's: it stays as synthesis found it, a message says
+  // why, and the rest is refined again around it. Whatever is taken moves no joint beyond
+  // belief (10σ and 20 mm, 10σ and 15°), and fits the whole capture's markers closer.
   const std::string path = (testing::SharedDir() / "mocap/qualisys_gait/Qualisys.c3d").string();
   const SegmentFrames frames = ReadCapture(path).frames;
   SynthesisOptions options;
@@ -527,17 +538,33 @@ TEST(SynthesizeSkeleton, KeepsSynthesisWhereTheRefinementWouldMoveAJointBeyondBe
   const SynthesisResult alone = SynthesizeSkeleton(frames, options);
   options.refine = true;
   const SynthesisResult refined = SynthesizeSkeleton(frames, options);
-  int refused = 0;
-  for (const std::string& m : refined.messages) {
-    refused += m.rfind("refinement not taken: ", 0) == 0;
-    EXPECT_EQ(m.find(": refined on the markers: "), std::string::npos) << m;
-  }
-  EXPECT_EQ(refused, 1);
   ASSERT_EQ(refined.skeleton.joints.size(), alone.skeleton.joints.size());
-  for (std::size_t k = 0; k < alone.skeleton.joints.size(); ++k) {
-    EXPECT_EQ(refined.skeleton.joints[k].center, alone.skeleton.joints[k].center);
+  int neck_held = 0;
+  for (const std::string& m : refined.messages) {
+    neck_held += m.rfind("neck: held as synthesis found it: refined with the rest, neck's", 0) == 0;
   }
-  EXPECT_EQ(refined.trajectory.angles, alone.trajectory.angles);
+  EXPECT_EQ(neck_held, 1);
+  for (std::size_t k = 0; k < alone.skeleton.joints.size(); ++k) {
+    const SkeletonJoint& before = alone.skeleton.joints[k];
+    const SkeletonJoint& after = refined.skeleton.joints[k];
+    SCOPED_TRACE(before.name);
+    if (before.name == "neck") {
+      EXPECT_EQ(after.center, before.center);
+      EXPECT_EQ(after.axes, before.axes);
+    }
+    if (!before.uncertainty) continue;
+    const JointUncertainty& u = *before.uncertainty;
+    const bool revolute = before.type == JointType::kRevolute;
+    const Eigen::Vector3d step = after.center - before.center;
+    const double moved = revolute ? step.cross(after.axes[0]).norm() : step.norm();
+    EXPECT_TRUE(moved <= 0.02 || moved <= 10 * (revolute ? u.line_m : u.centre_m)) << moved;
+    for (std::size_t a = 0; a < u.axes_rad.size() && before.type != JointType::kSpherical; ++a) {
+      const double turned = std::acos(std::clamp(after.axes[a].dot(before.axes[a]), -1.0, 1.0));
+      EXPECT_TRUE(turned <= 15 * M_PI / 180 || turned <= 10 * u.axes_rad[a]) << turned;
+    }
+  }
+  ASSERT_TRUE(alone.marker_fit && refined.marker_fit);
+  EXPECT_LT(OverallRms(*refined.marker_fit), OverallRms(*alone.marker_fit));
 }
 
 TEST(SynthesizeSkeleton, HoldsAJointItsMotionDoesNotDetermine) {

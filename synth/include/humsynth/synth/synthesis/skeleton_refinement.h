@@ -51,6 +51,8 @@ struct RefinementOptions {
   /// statements' own 5°, joint_observability.h) nor its centre, which left free wanders off by
   /// decimetres to fit the markers' noise (a still S lumbar, 12 cm).
   double least_range_rad = 5.0 * 3.14159265358979323846 / 180.0;
+  /// Joints kept as the start has them whatever their motion (by name).
+  std::vector<std::string> held_joints;
 
   /// Throws InputError naming the bad option.
   void Validate() const;
@@ -60,7 +62,9 @@ struct RefinementOptions {
 struct JointRefinement {
   std::string joint;
   JointType type = JointType::kRigid;
-  bool held = false;  ///< kept as it started (RefinementOptions::least_range_rad)
+  /// Kept as it started: too little motion (RefinementOptions::least_range_rad), or named in
+  /// RefinementOptions::held_joints.
+  bool held = false;
   /// S and T: centre to centre; R: the start centre's distance from the refined axis line (where
   /// along its axis an R joint's centre lies is not observable). Metres.
   double centre_moved_m = 0.0;
