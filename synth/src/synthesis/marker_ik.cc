@@ -35,17 +35,21 @@ using Square = Eigen::Matrix<double, kMaxUnknowns, kMaxUnknowns>;
 // definite. Column by column, so every inner product runs down contiguous memory: for systems
 // of this size, several times less work than a general blocked factorisation.
 bool CholeskySolve(int n, Square& a, Vector& b) {
+  // The reciprocals of U's diagonal: a division in the inner loop would stall it for its whole
+  // latency, n²/2 times.
+  std::array<double, kMaxUnknowns> inverse;
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < j; ++i) {
-      a(i, j) = (a(i, j) - a.col(i).head(i).dot(a.col(j).head(i))) / a(i, i);
+      a(i, j) = (a(i, j) - a.col(i).head(i).dot(a.col(j).head(i))) * inverse[i];
     }
     const double d = a(j, j) - a.col(j).head(j).squaredNorm();
     if (!(d > 0)) return false;
     a(j, j) = std::sqrt(d);
+    inverse[j] = 1.0 / a(j, j);
   }
-  for (int i = 0; i < n; ++i) b[i] = (b[i] - a.col(i).head(i).dot(b.head(i))) / a(i, i);
+  for (int i = 0; i < n; ++i) b[i] = (b[i] - a.col(i).head(i).dot(b.head(i))) * inverse[i];
   for (int i = n - 1; i >= 0; --i) {
-    b[i] /= a(i, i);
+    b[i] *= inverse[i];
     b.head(i) -= b[i] * a.col(i).head(i);
   }
   return true;
