@@ -7,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "synthesis/internal/gimbal_margin.h"
+
 namespace humsynth::synth {
 namespace {
 
@@ -300,14 +302,8 @@ JointEstimate EstimateJoint(const std::string& name, JointType type, const Joint
   }
   if (type == JointType::kSpherical) {
     // How close the triad comes to gimbal lock is every sample's to say, not only those it was
-    // chosen on (a subset, or ChooseSphericalTriad's own stride past 4,000): 90° less the
-    // largest middle angle, which the decomposition gives in [−90°, 90°] (the continuity above
-    // can add 2π only at a tie of ±90°, hence the remainder).
-    double largest = 0.0;
-    for (std::size_t i = 1; i < estimate.angles.size(); i += 3) {
-      largest = std::max(largest, std::abs(std::remainder(estimate.angles[i], 2 * kPi)));
-    }
-    estimate.gimbal_margin_rad = kPi / 2 - largest;
+    // chosen on (a subset, or ChooseSphericalTriad's own stride past 4,000).
+    estimate.gimbal_margin_rad = internal::GimbalMargin(estimate.angles);
   }
   return estimate;
 }

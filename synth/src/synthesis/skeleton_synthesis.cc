@@ -16,6 +16,7 @@
 
 #include "base/internal/enum_words.h"
 #include "base/internal/text_format.h"
+#include "synthesis/internal/gimbal_margin.h"
 #include "synthesis/internal/reference_pose.h"
 
 namespace humsynth::synth {
@@ -461,18 +462,6 @@ bool RefineOnMarkers(const SegmentFrames& frames, const SynthesisOptions& option
   return true;
 }
 
-// Nearest an S decomposition comes to gimbal lock (a middle angle of ±90°) over `angles`, three
-// per frame, NaN frames skipped: the angles are continuous, not principal, so the distance is to
-// the nearest odd multiple of 90°.
-double GimbalMargin(const std::vector<double>& angles) {
-  double margin = M_PI / 2;
-  for (std::size_t i = 1; i < angles.size(); i += 3) {
-    if (std::isnan(angles[i])) continue;
-    margin = std::min(margin, std::abs(std::remainder(angles[i] - M_PI / 2, M_PI)));
-  }
-  return margin;
-}
-
 // An S joint's triad is a gauge: any orthonormal triad reaches the same rotations. Synthesis
 // chose it to keep the segment frames' rotations away from gimbal lock; where those frames jump
 // (swapped labels, nearly collinear upper-arm markers) the marker fit's rotations can pass
@@ -501,7 +490,7 @@ void RechooseSphericalTriads(SynthesisResult& out) {
       if (!std::isnan(angles[f * 3])) rotations.push_back(before.Displacement(&angles[f * 3]));
     }
     if (rotations.empty()) continue;
-    const double margin = GimbalMargin(angles);
+    const double margin = internal::GimbalMargin(angles);
     double chosen_margin = 0.0;
     Joint after = before;
     after.axes = ChooseSphericalTriad(rotations, &chosen_margin);
@@ -526,7 +515,7 @@ void RechooseSphericalTriads(SynthesisResult& out) {
       joint.axes = after.axes;
     }
     // The statement tells of the angles the trajectory holds, not of the segment frames'.
-    const double final_margin = GimbalMargin(angles);
+    const double final_margin = internal::GimbalMargin(angles);
     const std::string old_statement = GimbalStatement(out.solutions[j].gimbal_margin_rad);
     joint.observability.erase(
         std::remove(joint.observability.begin(), joint.observability.end(), old_statement),
